@@ -1,0 +1,436 @@
+/*
+ * tsbrdf.h - the public interface of libtsbrdf, and its manual.
+ *
+ * libtsbrdf evaluates the Torrance-Sparrow (1967) model of reflection from
+ * rough surfaces in double precision and bakes it into the files renderers
+ * already read (MERL-style .binary tables). The paper is
+ *
+ *   K. E. Torrance and E. M. Sparrow, "Theory for Off-Specular Reflection
+ *   From Roughened Surfaces", J. Opt. Soc. Am. 57(9), 1105-1114 (1967).
+ *
+ * Equation and table numbers below are the paper's.
+ *
+ * Conventions (used by every function):
+ *   - Local frame: +z is the mean-surface normal. Paper angles map to
+ *     directions as
+ *         w_i = (-sin psi, 0, cos psi)                     toward the source
+ *         w_o = (sin th cos ph, sin th sin ph, cos th)     toward the viewer
+ *     so ph = 0 is the forward (specular) side and the mirror direction is
+ *     (th, ph) = (psi, 0). Angles given to functions named *_deg are in
+ *     DEGREES (the paper's unit; c is per degree); all others are radians.
+ *   - The half vector is h = (w_i + w_o)/|w_i + w_o|, alpha = angle(h, z),
+ *     psi' = angle(w_i, h) (the facet incidence angle of eq. 7).
+ *   - The BRDF rho is absolute, in 1/sr, without any cosine factor:
+ *         rho = rho_d + s F(psi') G D(alpha) / (cos psi cos th)      (eq. 12)
+ *         D(alpha) = exp(-(c alpha_deg)^2)                            (eq. 5)
+ *     with rho_d = a / d(omega_i) and s = b f / 4 in the paper's symbols. The
+ *     paper's adjustable constant is g = s / rho_d (eq. 13), channel by
+ *     channel. The normalized form k_s F G D_n / (4 cos psi cos th), with
+ *     D_n = D / Z and Z = tsb_facet_norm(c), is the same model with
+ *     s = k_s / (4 Z); k_s <= 1 with fresnel off keeps the albedo <= 1.
+ *   - Below the horizon (cos psi <= 0 or cos th < 0) rho is exactly 0. At
+ *     th = 90 deg exactly (with psi < 90 deg) rho is the finite limit of
+ *     eq. (22) (G / cos th -> 2 cos(alpha) / cos(psi')). rho is never NaN,
+ *     never infinite and never negative. Because psi = 90 deg is below the
+ *     horizon but th = 90 deg is not, reciprocity rho(w_i, w_o) =
+ *     rho(w_o, w_i) holds everywhere except on that exact boundary.
+ *   - Colour: three channels R, G, B, each with its own complex index
+ *     n - ik, rho_d and s; the geometry is computed once per direction pair
+ *     and channels that share (n, k) evaluate F once.
+ *
+ * Errors: every function that can fail returns a tsb_status; tsb_strerror()
+ * gives its text. Functions that touch files also fill an optional tsb_diag
+ * with the detail (file name, system error).
+ *
+ * Thread safety: the library keeps no global mutable state, never prints,
+ * exits or aborts. Every function is reentrant; a tsb_model may be shared by
+ * any number of threads once tsb_model_init() has returned.
+ */
+#ifndef TSBRDF_H
+#define TSBRDF_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------ */
+/* Version. CMake reads these three macros from this file.             */
+/* ------------------------------------------------------------------ */
+#define TSB_VERSION_MAJOR 0
+#define TSB_VERSION_MINOR 1
+#define TSB_VERSION_PATCH 0
+#define TSB_VERSION_STRING "0.1.0"
+
+/* The library's version string ("0.1.0"); never NULL. */
+const char *tsb_version(void);
+
+/* ------------------------------------------------------------------ */
+/* Status codes. Values are never renumbered; new codes go at the end. */
+/* ------------------------------------------------------------------ */
+typedef enum tsb_status {
+    TSB_OK = 0,
+    TSB_ERR_NULL = 1,         /* a required pointer argument is NULL */
+    TSB_ERR_RANGE = 2,        /* a parameter is NaN, infinite or outside its domain */
+    TSB_ERR_NOMEM = 3,        /* memory could not be allocated */
+    TSB_ERR_IO = 4,           /* a file could not be opened, read, written or renamed */
+    TSB_ERR_FORMAT = 5,       /* a file is not of the expected format */
+    TSB_ERR_CANCELLED = 6,    /* the progress callback asked to stop */
+    TSB_ERR_DIVERGENT = 7,    /* the value has no finite limit (masking off, grazing) */
+    TSB_ERR_UNKNOWN = 8,      /* no such preset or name */
+    TSB_ERR_EXR = 9,          /* the OpenEXR library reported an error */
+    TSB_ERR_DIRECTION = 10    /* a direction vector is zero or not finite */
+} tsb_status;
+#define TSB_STATUS_COUNT 11
+
+/* A one-line, static description of a status; never NULL, also for values
+ * outside the enum ("unknown status"). */
+const char *tsb_strerror(tsb_status status);
+
+/* Detail of a failure in a function that touches files: which file and why
+ * (for instance "cannot create 'out.binary.tmp.x1Y2z3': Permission denied").
+ * Always NUL-terminated; empty when there is nothing to add. */
+typedef struct tsb_diag {
+    char message[512];
+} tsb_diag;
+
+/* ------------------------------------------------------------------ */
+/* Effects: which terms of eq. (12) a material calls for.               */
+/* ------------------------------------------------------------------ */
+#define TSB_EFFECT_FRESNEL 1u  /* F(psi'; n - ik); off: F = 1 (as in Fig. 8)      */
+#define TSB_EFFECT_MASKING 2u  /* G of Table I; off: G = 1 (Pokrowski-Schulz)     */
+#define TSB_EFFECT_DIFFUSE 4u  /* rho_d; off: rho_d = 0                           */
+#define TSB_EFFECTS_ALL 7u
+
+/* Writes the effects as a comma-separated list in the order fresnel,
+ * masking, diffuse ("fresnel,masking,diffuse"), or "none". Returns the
+ * length the full text needs (as snprintf does); buf may be NULL if len is 0. */
+size_t tsb_effects_format(unsigned effects, char *buf, size_t len);
+
+/* Parses such a list ("none", or names separated by commas, each at most
+ * once). TSB_ERR_UNKNOWN on an unknown or repeated name, an empty item or an
+ * empty string. */
+tsb_status tsb_effects_parse(const char *text, unsigned *effects);
+
+/* ------------------------------------------------------------------ */
+/* Vectors and the geometry of one direction pair.                      */
+/* ------------------------------------------------------------------ */
+typedef struct tsb_vec3 {
+    double x, y, z;
+} tsb_vec3;
+
+/* Everything the terms of eq. (12) need from a direction pair, computed
+ * once and shared by all channels. Filled by tsb_pair_from_angles() or
+ * tsb_pair_from_vectors(). */
+typedef struct tsb_pair {
+    double cos_i;     /* n . w_i = cos psi                                  */
+    double cos_o;     /* n . w_o = cos th                                   */
+    double cos_h;     /* n . h = cos alpha                                  */
+    double sin_h;     /* sin alpha                                          */
+    double cos_d;     /* w_i . h = cos psi' (>= 0)                          */
+    double sin_d;     /* sin psi'                                           */
+    double alpha_deg; /* alpha in degrees, in [0, 90]                       */
+    int above;        /* 1 when cos psi > 0 and cos th >= 0, else 0 and the
+                         other fields are 0                                 */
+} tsb_pair;
+
+/* The pair for paper angles (degrees; any finite value, reduced exactly in
+ * degrees so that 90 deg gives cos = 0 exactly). Sums and differences of
+ * the two directions are formed with half-angle identities, so grazing
+ * pairs keep their digits. TSB_ERR_RANGE for a non-finite angle. */
+tsb_status tsb_pair_from_angles(double psi_deg, double theta_deg,
+                                double phi_deg, tsb_pair *pair);
+
+/* The pair for two directions (any length > 0; they are normalized).
+ * TSB_ERR_DIRECTION for a zero or non-finite vector. */
+tsb_status tsb_pair_from_vectors(tsb_vec3 w_i, tsb_vec3 w_o, tsb_pair *pair);
+
+/* Paper angles (degrees) of a direction pair: psi = angle(w_i, z),
+ * th = angle(w_o, z), ph = azimuth of w_o measured from the forward side
+ * of the plane of incidence, in (-180, 180]. Vectors need not be unit. */
+tsb_status tsb_angles_from_vectors(tsb_vec3 w_i, tsb_vec3 w_o, double *psi_deg,
+                                   double *theta_deg, double *phi_deg);
+
+/* Unit direction of zenith theta and azimuth phi (degrees). */
+tsb_vec3 tsb_dir_deg(double theta_deg, double phi_deg);
+
+/* The angles of the spherical triangle of reflection, eq. (14), with every
+ * inverse function taken in its correct quadrant (atan2 forms). Radians.
+ * psi_p >= 0 and theta_p = psi_p + 2 alpha_signed as in the paper. */
+typedef struct tsb_paper_angles {
+    double psi;       /* psi                                                  */
+    double psi_d;     /* psi' (eq. 14a)                                       */
+    double alpha;     /* alpha (eq. 14b), >= 0                                */
+    double beta1;     /* beta_1: angle at the source point of the triangle    */
+    double beta2;     /* beta_2: azimuth of h measured from ph = 0            */
+    double psi_p;     /* projection of psi on the plane (z, h), eq. (14c)     */
+    double theta_p;   /* projection of th on that plane                       */
+    double proj_o;    /* |projection of w_o on that plane|: cos th_p / cos th */
+} tsb_paper_angles;
+
+/* Eq. (14) for paper angles in degrees. For w_i above the horizon and w_o
+ * at or above it. TSB_ERR_RANGE for non-finite angles. */
+tsb_status tsb_paper_angles_deg(double psi_deg, double theta_deg,
+                                double phi_deg, tsb_paper_angles *angles);
+
+/* ------------------------------------------------------------------ */
+/* The terms.                                                           */
+/* ------------------------------------------------------------------ */
+
+/* Eq. (5) without the constant b: D(alpha) = exp(-(c alpha_deg)^2), c per
+ * degree, alpha in degrees. */
+double tsb_facet_D(double c_per_deg, double alpha_deg);
+
+/* Z = 2 pi int_0^{pi/2} D(a) cos a sin a da (sr): the normalization that
+ * makes D / Z a distribution of facet normals (int D_n cos alpha dw = 1).
+ * Z = pi for c = 0. Accurate to a few ulp for any c >= 0. */
+double tsb_facet_norm(double c_per_deg);
+
+/* Unpolarized Fresnel reflectance F(psi', n - ik) from vacuum (eq. 7), for
+ * cos_i = cos psi' (clamped to [0, 1]), n > 0, k >= 0. The form needs no tan
+ * and has no cancellation for n < 1 (b is taken first, a = n k / b). The
+ * matched index n = 1, k = 0 reflects nothing: F = 0 at every angle. */
+double tsb_fresnel(double cos_i, double n, double k);
+
+/* G of Table I (the V-groove masking and shadowing factor, eqs. 16-21) for
+ * projected angles in radians, psi_p in [0, pi/2], theta_p in [-pi/2, pi/2].
+ * Eqs. (21) are evaluated in the closed form
+ *   G = 2 |cos x cos b| / (|cos x cos b| + |sin x sin b|),  x = (b - a)/2,
+ * algebraically equal to eq. (21a) with eq. (21b) (a = psi_p, b = theta_p;
+ * interchanged in the shadowing region), exact at A = 0 (G = 1) and at
+ * theta_p = +-pi/2 (G = 0). */
+double tsb_g_table1(double psi_p, double theta_p);
+
+/* G / cos theta_p of Table I, finite at theta_p = +-pi/2 (where it is
+ * 2 cos x / |sin x|). */
+double tsb_g_table1_over_cos(double psi_p, double theta_p);
+
+/* Eq. (21a) with eq. (21b) exactly as printed (masking form), for reading
+ * and checking: 0/0 (NaN) at A = 0, and it loses digits near A = 0. */
+double tsb_g_eq21_printed(double psi_p, double theta_p);
+
+/* Eq. (21a) in the rationalized form G = 1 - A / (1 + sqrt(1 - A^2)) of the
+ * design note: no 0/0 at A = 0, but cancellation as A -> 1. */
+double tsb_g_eq21_rationalized(double psi_p, double theta_p);
+
+/* The closed vector form of G (Blinn 1977; equal to Table I):
+ * G = min(1, 2 cos_h cos_o / cos_d, 2 cos_h cos_i / cos_d). */
+double tsb_g_vector(const tsb_pair *pair);
+
+/* Which computation gives G / (cos psi cos th). */
+typedef enum tsb_path {
+    TSB_PATH_VECTOR = 0, /* the vector form, no inverse trigonometry (default) */
+    TSB_PATH_PAPER = 1   /* eq. (14) angles, Table I, eqs. (21)               */
+} tsb_path;
+
+/* G / cos th for paper angles (degrees) along the chosen path: the factor
+ * of Fig. 7 and Fig. 10, finite at th = 90 deg. 0 below the horizon. */
+tsb_status tsb_g_over_cos_deg(tsb_path path, double psi_deg, double theta_deg,
+                              double phi_deg, double *value);
+
+/* ------------------------------------------------------------------ */
+/* Materials.                                                           */
+/* ------------------------------------------------------------------ */
+#define TSB_CHANNELS 3
+
+typedef struct tsb_material {
+    double c;              /* facet slope constant of eq. (5), per degree, >= 0 */
+    double n[TSB_CHANNELS];/* real index, > 0, per channel R, G, B              */
+    double k[TSB_CHANNELS];/* absorption index, >= 0 (the index is n - ik)      */
+    double rho_d[TSB_CHANNELS]; /* diffuse reflectance, 1/sr, >= 0              */
+    double s[TSB_CHANNELS];     /* specular constant s = b f / 4, 1/sr, >= 0    */
+    unsigned effects;      /* TSB_EFFECT_* flags that are on                   */
+} tsb_material;
+
+/* Checks every parameter: finite, c in [0, 1e4], n in (0, 1e6], k in
+ * [0, 1e6], rho_d and s in [0, 1e12], no unknown effect bits.
+ * TSB_ERR_RANGE names nothing; use tsb_material_problem() for the field. */
+tsb_status tsb_material_check(const tsb_material *m);
+
+/* The name of the first invalid field ("c", "n", "k", "diffuse",
+ * "specular", "effects"), or NULL if the material is valid. */
+const char *tsb_material_problem(const tsb_material *m);
+
+/* How a specular level is given. */
+typedef enum tsb_spec_mode {
+    TSB_SPEC_ABSOLUTE = 0, /* s itself, 1/sr                               */
+    TSB_SPEC_G = 1,        /* the paper's g: s = g * rho_d (eq. 13)        */
+    TSB_SPEC_KS = 2        /* the normalized form: s = k_s / (4 Z(c))      */
+} tsb_spec_mode;
+
+/* Sets m->s from a level given in one of the forms above, using m->c and
+ * m->rho_d as they are now (so set those first). */
+tsb_status tsb_material_set_specular(tsb_material *m, tsb_spec_mode mode,
+                                     const double value[TSB_CHANNELS]);
+
+/* A named material. Presets are constant data. */
+typedef struct tsb_preset {
+    const char *name;        /* "paper-al"                                  */
+    const char *summary;     /* one line                                    */
+    const char *source;      /* where the constants come from               */
+    tsb_material material;   /* s is 0 here: tsb_preset_material() resolves it */
+    tsb_spec_mode spec_mode; /* how the preset defines its specular level   */
+    double spec_value[TSB_CHANNELS]; /* in that form                        */
+    double wavelength_um[TSB_CHANNELS]; /* wavelength of n, k per channel   */
+} tsb_preset;
+
+size_t tsb_preset_count(void);
+/* The i-th preset (0 <= i < tsb_preset_count()), else NULL. */
+const tsb_preset *tsb_preset_at(size_t i);
+/* The preset of that name, or NULL. The default material is "paper-al". */
+const tsb_preset *tsb_preset_find(const char *name);
+/* The preset's material with s resolved from spec_mode and spec_value. */
+tsb_status tsb_preset_material(const tsb_preset *preset, tsb_material *m);
+#define TSB_DEFAULT_PRESET "paper-al"
+
+/* ------------------------------------------------------------------ */
+/* The model: a checked material ready to evaluate.                     */
+/* ------------------------------------------------------------------ */
+typedef struct tsb_model {
+    tsb_material mat;   /* a copy of the material                           */
+    tsb_path path;      /* how G / (cos psi cos th) is computed             */
+    double norm;        /* Z = tsb_facet_norm(mat.c)                        */
+    int fresnel_src[TSB_CHANNELS]; /* channel whose F this channel reuses   */
+} tsb_model;
+
+/* Checks the material and prepares the model. TSB_ERR_RANGE for an invalid
+ * material or path. */
+tsb_status tsb_model_init(tsb_model *model, const tsb_material *material,
+                          tsb_path path);
+
+/* The terms of eq. (12) at one pair, after effects are applied (an effect
+ * that is off shows its neutral value: F = 1, G = 1, rho_d = 0). */
+typedef struct tsb_terms {
+    double F[TSB_CHANNELS];
+    double G;
+    double D;
+    double g_over_cos;   /* G / (cos psi cos th), finite where rho is    */
+    double rho[TSB_CHANNELS];
+} tsb_terms;
+
+/* rho for a prepared pair; the kernel behind every other evaluator.
+ * 0 for a pair below the horizon. TSB_ERR_DIVERGENT (rho set to 0) when
+ * masking is off and a direction is exactly grazing, where the
+ * Pokrowski-Schulz form has no finite value. */
+tsb_status tsb_eval_pair(const tsb_model *model, const tsb_pair *pair,
+                         double rho[TSB_CHANNELS]);
+
+/* Same with every term reported. terms->rho equals tsb_eval_pair's rho. */
+tsb_status tsb_eval_terms(const tsb_model *model, const tsb_pair *pair,
+                          tsb_terms *terms);
+
+/* rho (1/sr) for two directions (normalized internally). */
+tsb_status tsb_eval(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
+                    double rho[TSB_CHANNELS]);
+
+/* rho (1/sr) for paper angles in degrees: (psi; th, ph). */
+tsb_status tsb_eval_deg(const tsb_model *model, double psi_deg,
+                        double theta_deg, double phi_deg,
+                        double rho[TSB_CHANNELS]);
+
+/* Eq. (23): rho(psi; th, ph) / rho(psi; psi, 0). TSB_ERR_RANGE when
+ * psi >= 90 deg (the specular reference is not defined there); 0 where the
+ * reflected direction is below the horizon; TSB_ERR_DIVERGENT as above, or
+ * when the reference itself is 0 (all terms off). */
+tsb_status tsb_eval_ratio_deg(const tsb_model *model, double psi_deg,
+                              double theta_deg, double phi_deg,
+                              double ratio[TSB_CHANNELS]);
+
+/* ------------------------------------------------------------------ */
+/* Progress and cancellation (for long bakes).                          */
+/* ------------------------------------------------------------------ */
+
+/* Called from one thread at a time with the fraction done in [0, 1].
+ * Return 0 to go on, nonzero to cancel: the function then stops, removes
+ * any file it was writing and returns TSB_ERR_CANCELLED. */
+typedef int (*tsb_progress_fn)(void *user, double fraction);
+
+/* ------------------------------------------------------------------ */
+/* MERL .binary tables (formats/merl-binary.md).                        */
+/* ------------------------------------------------------------------ */
+#define TSB_MERL_THETA_H 90
+#define TSB_MERL_THETA_D 90
+#define TSB_MERL_PHI_D 180
+#define TSB_MERL_CELLS (90 * 90 * 180)           /* per channel: 1,458,000 */
+#define TSB_MERL_VALUES (3 * TSB_MERL_CELLS)     /* 4,374,000 doubles      */
+#define TSB_MERL_FILE_SIZE (12 + 8 * TSB_MERL_VALUES) /* 34,992,012 bytes  */
+#define TSB_MERL_SCALE_R (1.0 / 1500.0)
+#define TSB_MERL_SCALE_G (1.15 / 1500.0)
+#define TSB_MERL_SCALE_B (1.66 / 1500.0)
+
+/* Where in a bin the BRDF is sampled. */
+typedef enum tsb_sample {
+    TSB_SAMPLE_CENTRE = 0, /* bin centre in index space (default)          */
+    TSB_SAMPLE_EDGE = 1    /* exact lower edge (some bins then read back
+                              through the reader's floor as the bin below) */
+} tsb_sample;
+
+/* Options of a bake. All zero means the defaults. */
+typedef struct tsb_bake_options {
+    tsb_sample sample;       /* TSB_SAMPLE_CENTRE by default                */
+    int supersample;         /* N: average N^3 stratified points per bin;
+                                0 or 1 = one point; at most 16             */
+    int threads;             /* 0: OpenMP's default; else at most 1024     */
+    tsb_progress_fn progress;/* may be NULL                                */
+    void *progress_user;
+} tsb_bake_options;
+#define TSB_MAX_SUPERSAMPLE 16
+#define TSB_MAX_THREADS 1024
+
+/* The directions of bin (i, j, k) = (theta_h, theta_d, phi_d) sampled at
+ * sub-bin point (a, b, c) of an N x N x N stratification (N = 1, a = b = c
+ * = 0 for the plain sample), by the inverse of the MERL mapping:
+ * w_in = R_y(theta_h) d, d = (sin td cos pd, sin td sin pd, cos td),
+ * w_out = 2 (h . w_in) h - w_in. TSB_ERR_RANGE for an index out of range. */
+tsb_status tsb_merl_sample_dirs(int i, int j, int k, tsb_sample sample,
+                                int n, int a, int b, int c, tsb_vec3 *w_in,
+                                tsb_vec3 *w_out);
+
+/* Bakes the model into table[TSB_MERL_VALUES] (planar R, G, B, index
+ * phi_d + 180 (theta_d + 90 theta_h), stored value = rho / scale of the
+ * channel, 0 below the horizon). Parallel over theta_h with OpenMP. */
+tsb_status tsb_merl_bake(const tsb_model *model, const tsb_bake_options *opt,
+                         double *table);
+
+/* Writes a table as a MERL file: a temporary file beside path, renamed over
+ * path at the end. On failure or cancellation nothing is left and an
+ * existing file at path is unchanged. */
+tsb_status tsb_merl_write(const char *path, const double *table,
+                          tsb_progress_fn progress, void *progress_user,
+                          tsb_diag *diag);
+
+/* Bake and write in one call, with the same guarantees. */
+tsb_status tsb_merl_bake_file(const tsb_model *model,
+                              const tsb_bake_options *opt, const char *path,
+                              tsb_diag *diag);
+
+/* Reads a MERL file into a newly allocated table of TSB_MERL_VALUES
+ * doubles (free it with tsb_free). TSB_ERR_IO if it cannot be read,
+ * TSB_ERR_FORMAT if the header is not 90 90 180 (little-endian int32) or
+ * the size is not exactly TSB_MERL_FILE_SIZE. */
+tsb_status tsb_merl_read(const char *path, double **table, tsb_diag *diag);
+
+/* The bin of a (theta_half, theta_diff, phi_diff) triple (radians), exactly
+ * as MERL's reader (BRDFRead.cpp) computes it, floor and clamp included. */
+void tsb_merl_bins(double theta_half, double theta_diff, double phi_diff,
+                   int *i, int *j, int *k);
+
+/* MERL's std_coords_to_half_diff_coords, radians, operation for operation. */
+void tsb_merl_half_diff(double theta_in, double phi_in, double theta_out,
+                        double phi_out, double *theta_half, double *phi_half,
+                        double *theta_diff, double *phi_diff);
+
+/* MERL's lookup_brdf_val: the nearest-bin value per channel (stored value
+ * times the scale), for standard coordinates in radians. */
+void tsb_merl_lookup(const double *table, double theta_in, double phi_in,
+                     double theta_out, double phi_out, double rgb[3]);
+
+/* Frees memory returned by the library (NULL is fine). */
+void tsb_free(void *p);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* TSBRDF_H */

@@ -1,0 +1,47 @@
+/* internal.h - what the library's files share and users never see. */
+#ifndef TSB_INTERNAL_H
+#define TSB_INTERNAL_H
+
+#include "tsbrdf.h"
+
+#include <stdio.h>
+
+#define TSB_PI 3.14159265358979323846264338327950288
+#define TSB_DEG (TSB_PI / 180.0)   /* radians per degree */
+
+/* sin and cos of an angle in degrees, reduced exactly in degrees first so
+ * that multiples of 90 give exact 0 and +-1 (angles.c). */
+void tsb_sincos_deg(double deg, double *s, double *c);
+
+/* Fills diag (if not NULL) with printf-style text. */
+void tsb_diag_set(tsb_diag *diag, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* The text of a system error number, written into buf (strerror_r: the
+ * library is reentrant, strerror need not be); returns buf (safe_file.c). */
+const char *tsb_errno_text(int errnum, char *buf, size_t len);
+
+/* Safe output files (safe_file.c): a temporary beside the target, renamed
+ * over it on success, removed on any failure, so the target is either the
+ * complete new file or unchanged. */
+typedef struct tsb_safe_file {
+    FILE *fp;
+    char *final_path;
+    char *temp_path;
+} tsb_safe_file;
+
+/* Creates the temporary (mkstemp "<path>.tmp.XXXXXX", mode 0644 & ~umask). */
+tsb_status tsb_safe_open(tsb_safe_file *f, const char *path, tsb_diag *diag);
+/* Writes n bytes; TSB_ERR_IO with the system error in diag. */
+tsb_status tsb_safe_write(tsb_safe_file *f, const void *data, size_t n,
+                          tsb_diag *diag);
+/* Flushes, fsyncs, closes and renames over the target. On failure the
+ * temporary is removed. */
+tsb_status tsb_safe_commit(tsb_safe_file *f, tsb_diag *diag);
+/* Closes and removes the temporary (after a failure or a cancel). */
+void tsb_safe_abort(tsb_safe_file *f);
+
+#endif

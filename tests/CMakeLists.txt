@@ -32,3 +32,10 @@ foreach(_t IN LISTS _tsb_tests)
 endforeach()
 
 # The benchmark is a program, not a test: it measures and asserts nothing.
+
+# The public header alone, strict C99: compiling is the test; running it too.
+add_executable(header_alone header_alone.c)
+set_target_properties(header_alone PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+target_compile_options(header_alone PRIVATE -std=c99 -pedantic -Wall -Wextra -Werror)
+target_link_libraries(header_alone PRIVATE tsbrdf)
+add_test(NAME header_alone COMMAND header_alone)

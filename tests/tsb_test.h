@@ -13,6 +13,10 @@
 #include <stdio.h>
 #include <cmocka.h>
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 /* |a - b| <= rel * max(|a|, |b|) + abs_tol, printing both values with 17
  * digits when it fails. Fails on NaN. */
 #define assert_close(a, b, rel, abs_tol)                                      \

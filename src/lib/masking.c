@@ -16,19 +16,28 @@
 #include <math.h>
 
 /* Eqs. (21) in closed form, and divided by |cos b|. */
+/* |cos b|, exactly 0 at b = +-pi/2 (where cos(M_PI/2) would be 6e-17). */
+static double abs_cos(double b)
+{
+    return fabs(b) >= 0.5 * TSB_PI ? 0.0 : fabs(cos(b));
+}
+
+/* G <= 1 holds exactly; rounding may overshoot by an ulp, so clamp. */
 static double eq21_closed(double a, double b)
 {
     double x = 0.5 * (b - a);
-    double p = fabs(cos(x) * cos(b)), q = fabs(sin(x) * sin(b));
-    return p + q > 0.0 ? 2.0 * p / (p + q) : 0.0;
+    double p = fabs(cos(x)) * abs_cos(b), q = fabs(sin(x) * sin(b));
+    double g = p + q > 0.0 ? 2.0 * p / (p + q) : 0.0;
+    return g < 1.0 ? g : 1.0;
 }
 
 static double eq21_closed_over_cos(double a, double b)
 {
     double x = 0.5 * (b - a);
-    double cx = fabs(cos(x));
-    double p = cx * fabs(cos(b)), q = fabs(sin(x) * sin(b));
-    return p + q > 0.0 ? 2.0 * cx / (p + q) : 0.0;
+    double cx = fabs(cos(x)), cb = abs_cos(b);
+    double p = cx * cb, q = fabs(sin(x) * sin(b));
+    double v = p + q > 0.0 ? 2.0 * cx / (p + q) : 0.0;
+    return cb > 0.0 && v * cb > 1.0 ? 1.0 / cb : v;
 }
 
 static double clamp_half_pi(double v)

@@ -243,8 +243,14 @@ typedef struct tsb_material {
     unsigned effects;      /* TSB_EFFECT_* flags that are on                   */
 } tsb_material;
 
-/* Checks every parameter: finite, c in [0, 1e4], n in (0, 1e6], k in
- * [0, 1e6], rho_d and s in [0, 1e12], no unknown effect bits.
+/* Upper limits of the material parameters. */
+#define TSB_MAX_C 1e4       /* c, per degree                                */
+#define TSB_MAX_INDEX 1e6   /* n and k                                      */
+#define TSB_MAX_LEVEL 1e12  /* rho_d and s, 1/sr                            */
+
+/* Checks every parameter: finite, c in [0, TSB_MAX_C], n in
+ * (0, TSB_MAX_INDEX], k in [0, TSB_MAX_INDEX], rho_d and s in
+ * [0, TSB_MAX_LEVEL], no unknown effect bits.
  * TSB_ERR_RANGE names nothing; use tsb_material_problem() for the field. */
 tsb_status tsb_material_check(const tsb_material *m);
 

@@ -18,11 +18,11 @@ static int all_in(const double *v, double lo, double hi, int lo_open)
 const char *tsb_material_problem(const tsb_material *m)
 {
     if (!m) return "material";
-    if (!isfinite(m->c) || !(m->c >= 0.0) || m->c > 1e4) return "c";
-    if (!all_in(m->n, 0.0, 1e6, 1)) return "n";
-    if (!all_in(m->k, 0.0, 1e6, 0)) return "k";
-    if (!all_in(m->rho_d, 0.0, 1e12, 0)) return "diffuse";
-    if (!all_in(m->s, 0.0, 1e12, 0)) return "specular";
+    if (!isfinite(m->c) || !(m->c >= 0.0) || m->c > TSB_MAX_C) return "c";
+    if (!all_in(m->n, 0.0, TSB_MAX_INDEX, 1)) return "n";
+    if (!all_in(m->k, 0.0, TSB_MAX_INDEX, 0)) return "k";
+    if (!all_in(m->rho_d, 0.0, TSB_MAX_LEVEL, 0)) return "diffuse";
+    if (!all_in(m->s, 0.0, TSB_MAX_LEVEL, 0)) return "specular";
     if (m->effects & ~TSB_EFFECTS_ALL) return "effects";
     return NULL;
 }
@@ -37,8 +37,8 @@ tsb_status tsb_material_set_specular(tsb_material *m, tsb_spec_mode mode,
                                      const double value[TSB_CHANNELS])
 {
     if (!m || !value) return TSB_ERR_NULL;
-    if (!all_in(value, 0.0, 1e12, 0)) return TSB_ERR_RANGE;
-    if (!isfinite(m->c) || !(m->c >= 0.0) || m->c > 1e4) return TSB_ERR_RANGE;
+    if (!all_in(value, 0.0, TSB_MAX_LEVEL, 0)) return TSB_ERR_RANGE;
+    if (!isfinite(m->c) || !(m->c >= 0.0) || m->c > TSB_MAX_C) return TSB_ERR_RANGE;
     double z = mode == TSB_SPEC_KS ? tsb_facet_norm(m->c) : 1.0;
     for (int c = 0; c < TSB_CHANNELS; ++c) {
         switch (mode) {
@@ -48,7 +48,7 @@ tsb_status tsb_material_set_specular(tsb_material *m, tsb_spec_mode mode,
         default: return TSB_ERR_RANGE;
         }
     }
-    return all_in(m->s, 0.0, 1e12, 0) ? TSB_OK : TSB_ERR_RANGE;
+    return all_in(m->s, 0.0, TSB_MAX_LEVEL, 0) ? TSB_OK : TSB_ERR_RANGE;
 }
 
 static const struct { const char *name; unsigned bit; } effect_names[] = {

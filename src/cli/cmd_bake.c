@@ -1,0 +1,120 @@
+/* cmd_bake.c - "tsbrdf bake": the material as a MERL .binary table, in
+ * one library call that writes a temporary and renames it at the end, so
+ * a failed or interrupted bake leaves neither a partial file nor its
+ * temporary, and an existing file survives unchanged. */
+#include "cli.h"
+
+#include "args.h"
+#include "numbers.h"
+#include "options.h"
+#include "signals.h"
+
+#include <tsbrdf.h>
+
+#include <errno.h>
+#include <string.h>
+
+enum { BAKE_OUTPUT = 1, BAKE_SAMPLE, BAKE_SUPERSAMPLE, BAKE_THREADS };
+
+static const cli_option bake_options[] = {
+    {"-o", "--output", "FILE", BAKE_OUTPUT,
+     "write the table to FILE (required); FILE is\n"
+     "replaced only once the whole table is written"},
+    {"--sample", NULL, "centre|edge", BAKE_SAMPLE,
+     "where each bin is sampled: its centre in index\n"
+     "space (default) or its exact lower edge"},
+    {"--supersample", NULL, "N", BAKE_SUPERSAMPLE,
+     "average N^3 stratified points per bin, 1 <= N <= 16\n"
+     "(default 1: one point)"},
+    {"--threads", NULL, "N", BAKE_THREADS,
+     "use N threads, 1 <= N <= 1024 (default: OpenMP's,\n"
+     "OMP_NUM_THREADS or one per core)"},
+    {NULL, NULL, NULL, 0, NULL}};
+
+const cli_help cli_bake_help = {
+    "[MATERIAL OPTIONS] -o FILE [--sample centre|edge]\n"
+    "                   [--supersample N] [--threads N]",
+    "Bakes the material into a MERL .binary table (90 x 90 x 180 bins of\n"
+    "theta_h, theta_d, phi_d, planar R, G, B; 34,992,012 bytes) as MERL's\n"
+    "reader, pbrt-v2 'measured' and BRDF Explorer read it. Bins below the\n"
+    "horizon hold 0. The table is written to a temporary file beside FILE\n"
+    "and renamed over FILE at the end: on any failure, or on SIGINT or\n"
+    "SIGTERM, no partial FILE and no temporary is left, and a FILE that\n"
+    "existed is unchanged (a signal that was ignored when tsbrdf started,\n"
+    "as under nohup, stays ignored). Nothing is printed on success.",
+    bake_options, 1,
+    "  0  FILE holds the complete table\n"
+    "  1  the table could not be written (FILE's directory missing or not\n"
+    "     writable, disk full, ...), or the bake was interrupted by SIGINT\n"
+    "     or SIGTERM ('tsbrdf: bake: interrupted')\n"
+    "  2  a usage error: an unknown or bad option, -o missing, an "
+    "argument"};
+
+int cli_bake(const cli_command *self, int argc, char **argv)
+{
+    static const char *const samples[] = {"centre", "edge", NULL};
+    const char *cmd = self->name, *value, *output = NULL;
+    const cli_option *opt;
+    cli_material_args mat;
+    tsb_bake_options bo;
+    cli_arg_kind kind;
+    cli_args args;
+    tsb_model model;
+    tsb_diag diag;
+    tsb_status st;
+    int sample = TSB_SAMPLE_CENTRE, rc;
+
+    memset(&bo, 0, sizeof bo);
+    cli_material_init(&mat);
+    cli_args_init(&args, self, argc, argv, bake_options, &mat, 0);
+    while ((kind = cli_args_next(&args, &opt, &value)) == CLI_ARG_OPTION) {
+        int bad = 0;
+        switch (opt->id) {
+        case BAKE_OUTPUT:
+            output = value;
+            break;
+        case BAKE_SAMPLE:
+            bad = cli_choice(cmd, opt->name, value, samples, &sample);
+            break;
+        case BAKE_SUPERSAMPLE:
+            bad = cli_int(cmd, opt->name, value, 1, TSB_MAX_SUPERSAMPLE,
+                          &bo.supersample);
+            break;
+        case BAKE_THREADS:
+            bad = cli_int(cmd, opt->name, value, 1, TSB_MAX_THREADS,
+                          &bo.threads);
+            break;
+        }
+        if (bad)
+            return cli_hint(cmd);
+    }
+    if (kind != CLI_ARG_END)
+        return kind == CLI_ARG_HELP ? CLI_OK : CLI_USAGE;
+    if (!output)
+        return cli_usage(cmd, "no output file (give -o FILE)");
+    if (output[0] == '\0')
+        return cli_usage(cmd, "-o: the file name is empty");
+    rc = cli_material_build(&mat, cmd, TSB_PATH_VECTOR, &model);
+    if (rc != CLI_OK)
+        return rc;
+
+    if (cli_signals_install() != 0) {
+        cli_error(cmd, "cannot install signal handlers: %s",
+                  strerror(errno));
+        return CLI_FAIL;
+    }
+    bo.sample = (tsb_sample)sample;
+    bo.progress = cli_progress_cancel;
+    bo.progress_user = NULL;
+    diag.message[0] = '\0';
+    st = tsb_merl_bake_file(&model, &bo, output, &diag);
+    /* A signal that came after the last progress call finds the table
+     * complete and renamed: then the bake has succeeded and stays. */
+    if (st == TSB_OK)
+        return CLI_OK;
+    if (st == TSB_ERR_CANCELLED || cli_interrupted()) {
+        cli_error(cmd, "interrupted");
+        return CLI_FAIL;
+    }
+    return cli_status(cmd, output, st, &diag);
+}

@@ -1,0 +1,75 @@
+/* help.c - a command's --help, printed from the same option tables the
+ * scanner reads, so it lists exactly what the command accepts. */
+#include "cli.h"
+
+#include "options.h"
+
+#include <string.h>
+
+#define HELP_COLUMN 24 /* where the description of an option starts */
+
+static void print_option(FILE *out, const cli_option *o)
+{
+    char left[128];
+    const char *text = o->help, *nl;
+    int width;
+
+    width = snprintf(left, sizeof left, "  %s%s%s%s%s", o->name,
+                     o->alias ? ", " : "", o->alias ? o->alias : "",
+                     o->arg ? " " : "", o->arg ? o->arg : "");
+    fputs(left, out);
+    if (width >= HELP_COLUMN - 1) {
+        fputc('\n', out);
+        width = 0;
+    }
+    fprintf(out, "%*s", HELP_COLUMN - width, "");
+    while ((nl = strchr(text, '\n')) != NULL) {
+        fprintf(out, "%.*s\n%*s", (int)(nl - text), text, HELP_COLUMN, "");
+        text = nl + 1;
+    }
+    fprintf(out, "%s\n", text);
+}
+
+static void print_options(FILE *out, const cli_option *o)
+{
+    for (; o && o->name; o++)
+        print_option(out, o);
+}
+
+void cli_help_print(const cli_command *cmd, FILE *out)
+{
+    const cli_help *h = cmd->help;
+    static const cli_option help_option[] = {
+        {"-h", "--help", NULL, 0, "print this help and exit"},
+        {NULL, NULL, NULL, 0, NULL}};
+    int has_values = h->material || (h->options && h->options->name);
+
+    fprintf(out, "usage: tsbrdf %s%s%s\n\n%s\n\n", cmd->name,
+            h->usage[0] ? " " : "", h->usage, h->about);
+    fputs("Options:\n", out);
+    print_options(out, h->options);
+    print_options(out, help_option);
+    if (h->material) {
+        fputs("\nMaterial options (values per channel take one number for "
+              "all three, or R,G,B):\n",
+              out);
+        print_options(out, cli_material_options);
+        fputs("\n  Every material option overrides the preset; what is not "
+              "given keeps the\n"
+              "  preset's value ('tsbrdf materials' shows them). The "
+              "specular level is\n"
+              "  given by at most one of --g, --specular, --ks (default: "
+              "the preset's own\n"
+              "  form and value); it is resolved last, from the final "
+              "rho_d and c.\n",
+              out);
+    }
+    if (has_values)
+        fputs("\n  An option's value may follow as the next word or after "
+              "'=' (--opt=VALUE).\n"
+              "  A repeated option takes its last value. Words that read "
+              "as numbers\n"
+              "  (-30) are arguments, not options; '--' ends the options.\n",
+              out);
+    fprintf(out, "\nExit status:\n%s\n", h->exit_status);
+}

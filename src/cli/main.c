@@ -1,0 +1,129 @@
+/* main.c - the tsbrdf program: the table of subcommands, the global
+ * options (--help, --version) and the one place the exit status is
+ * decided, after stdout has been flushed and checked. */
+#include "cli.h"
+
+#include <tsbrdf.h>
+
+#include <errno.h>
+#include <string.h>
+
+static const cli_command commands[] = {
+    {"eval", cli_eval, "print rho (or eq. 23) at paper angles",
+     &cli_eval_help},
+    {"bake", cli_bake, "bake a MERL .binary table", &cli_bake_help},
+    {"lookup", cli_lookup, "read values back from a MERL .binary table",
+     &cli_lookup_help},
+    {"materials", cli_materials, "list the preset materials",
+     &cli_materials_help},
+    {"bench", cli_bench, "time the MERL bake and the file write",
+     &cli_bench_help},
+};
+#define COMMAND_COUNT (sizeof commands / sizeof commands[0])
+
+static const cli_command *find_command(const char *name)
+{
+    size_t i;
+    for (i = 0; i < COMMAND_COUNT; i++)
+        if (strcmp(commands[i].name, name) == 0)
+            return &commands[i];
+    return NULL;
+}
+
+static void print_usage(FILE *out)
+{
+    size_t i;
+
+    fputs("usage: tsbrdf COMMAND [OPTIONS] [ARGUMENTS]\n"
+          "       tsbrdf help COMMAND | tsbrdf --help | tsbrdf --version\n\n"
+          "Evaluates the Torrance-Sparrow (1967) BRDF and bakes it into "
+          "MERL .binary\n"
+          "tables. Angles are in degrees: PSI is the incidence angle, "
+          "THETA and PHI\n"
+          "the viewing direction (PHI = 0 on the specular side). Any "
+          "finite angle is\n"
+          "accepted; directions below the horizon give 0.\n\n"
+          "Commands:\n",
+          out);
+    for (i = 0; i < COMMAND_COUNT; i++)
+        fprintf(out, "  %-11s %s\n", commands[i].name, commands[i].summary);
+    fputs("\nOptions:\n"
+          "  -h, --help  print this help and exit\n"
+          "  --version   print the version and exit\n\n"
+          "'tsbrdf COMMAND --help' tells a command's options.\n\n"
+          "Exit status:\n"
+          "  0 success, 1 a runtime failure (a file, malformed input, an "
+          "interrupt),\n"
+          "  2 a usage error. Diagnostics go to standard error, each line "
+          "starting\n"
+          "  'tsbrdf: '; data goes to standard output.\n",
+          out);
+}
+
+/* "tsbrdf help [COMMAND]". */
+static int run_help(int argc, char **argv)
+{
+    const cli_command *cmd;
+
+    if (argc == 1) {
+        print_usage(stdout);
+        return CLI_OK;
+    }
+    if (argc > 2)
+        return cli_usage("help", "too many arguments (give one command)");
+    cmd = find_command(argv[1]);
+    if (!cmd) {
+        cli_error(NULL, "help: unknown command '%s'", argv[1]);
+        return cli_hint(NULL);
+    }
+    cli_help_print(cmd, stdout);
+    return CLI_OK;
+}
+
+static int dispatch(int argc, char **argv)
+{
+    const char *word = argc > 1 ? argv[1] : NULL;
+    const cli_command *cmd;
+
+    if (!word) {
+        cli_error(NULL, "no command given");
+        return cli_hint(NULL);
+    }
+    if (strcmp(word, "-h") == 0 || strcmp(word, "--help") == 0)
+        return run_help(1, argv + 1);
+    if (strcmp(word, "--version") == 0) {
+        if (argc > 2)
+            return cli_usage(NULL, "--version takes no arguments");
+        printf("tsbrdf %s\n", tsb_version());
+        return CLI_OK;
+    }
+    if (strcmp(word, "help") == 0)
+        return run_help(argc - 1, argv + 1);
+    if (word[0] == '-') {
+        cli_error(NULL, "unknown option '%s'", word);
+        return cli_hint(NULL);
+    }
+    cmd = find_command(word);
+    if (!cmd) {
+        cli_error(NULL, "unknown command '%s'", word);
+        return cli_hint(NULL);
+    }
+    return cmd->run(cmd, argc - 1, argv + 1);
+}
+
+int main(int argc, char **argv)
+{
+    int rc = dispatch(argc, argv);
+    const char *name =
+        argc > 1 && find_command(argv[1]) ? argv[1] : NULL;
+
+    /* Data that did not reach stdout (a full disk, a closed pipe) is a
+     * failure even if the command itself succeeded. */
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        cli_error(name, "cannot write to standard output: %s",
+                  strerror(errno));
+        if (rc == CLI_OK)
+            rc = CLI_FAIL;
+    }
+    return rc;
+}

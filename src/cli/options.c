@@ -1,0 +1,184 @@
+/* options.c - the MATERIAL OPTIONS of every command (see options.h). */
+#include "options.h"
+
+#include "numbers.h"
+
+#include <string.h>
+
+enum {
+    MAT_MATERIAL = 1000, /* apart from any command's own option ids */
+    MAT_C,
+    MAT_N,
+    MAT_K,
+    MAT_DIFFUSE,
+    MAT_G,
+    MAT_SPECULAR,
+    MAT_KS,
+    MAT_EFFECTS
+};
+
+/* The library's limits, spelled in help as the header defines them. */
+#define TSB_STR_(x) #x
+#define TSB_XSTR(x) TSB_STR_(x)
+
+const cli_option cli_material_options[] = {
+    {"--material", NULL, "NAME", MAT_MATERIAL,
+     "start from preset NAME (default " TSB_DEFAULT_PRESET
+     "; see 'tsbrdf\n"
+     "materials'); wherever it stands, it is the base the\n"
+     "options below change; it may be given only once"},
+    {"--c", NULL, "C", MAT_C,
+     "facet slope constant of eq. 5, per degree,\n"
+     "0 <= C <= " TSB_XSTR(TSB_MAX_C)},
+    {"--n", NULL, "N[,N,N]", MAT_N,
+     "real part of the index n - ik, per channel R,G,B,\n"
+     "0 < N <= " TSB_XSTR(TSB_MAX_INDEX)},
+    {"--k", NULL, "K[,K,K]", MAT_K, "absorption index k, 0 <= K <= " TSB_XSTR(TSB_MAX_INDEX)},
+    {"--diffuse", NULL, "R[,G,B]", MAT_DIFFUSE,
+     "diffuse reflectance rho_d, 1/sr, 0 <= R <= " TSB_XSTR(TSB_MAX_LEVEL)},
+    {"--g", NULL, "G[,G,G]", MAT_G,
+     "the paper's g (eq. 13): specular s = g * rho_d,\n"
+     "channel by channel, G >= 0"},
+    {"--specular", NULL, "S[,S,S]", MAT_SPECULAR,
+     "the specular constant s itself, 1/sr,\n"
+     "0 <= S <= " TSB_XSTR(TSB_MAX_LEVEL)},
+    {"--ks", NULL, "K[,K,K]", MAT_KS,
+     "normalized specular level: s = k_s / (4 Z(c)),\n"
+     "K >= 0; k_s <= 1 with fresnel off keeps the albedo <= 1"},
+    {"--effects", NULL, "LIST", MAT_EFFECTS,
+     "exactly the terms that are on: a comma list of\n"
+     "fresnel, masking, diffuse, or 'none'"},
+    {NULL, NULL, NULL, 0, NULL}};
+
+void cli_material_init(cli_material_args *m)
+{
+    memset(m, 0, sizeof *m);
+}
+
+/* "unknown material 'x' (known: a, b, ...)" from the library's list. */
+static void unknown_preset(const char *cmd, const char *name)
+{
+    char list[512] = "";
+    size_t i;
+
+    for (i = 0; i < tsb_preset_count(); i++) {
+        if (i > 0)
+            strncat(list, ", ", sizeof list - strlen(list) - 1);
+        strncat(list, tsb_preset_at(i)->name, sizeof list - strlen(list) - 1);
+    }
+    cli_error(cmd, "--material: unknown material '%s' (known: %s)", name,
+              list);
+}
+
+static int take_specular(cli_material_args *m, const char *cmd,
+                         const cli_option *opt, const char *value,
+                         tsb_spec_mode mode)
+{
+    /* The three forms are one quantity: two of them would contradict
+     * each other, so this is an error rather than "last wins". */
+    if (m->spec_option && strcmp(m->spec_option, opt->name) != 0) {
+        cli_error(cmd, "%s and %s cannot be used together (both set the "
+                       "specular level)",
+                  m->spec_option, opt->name);
+        return -1;
+    }
+    if (cli_double_rgb(cmd, opt->name, value, CLI_NONNEG, m->spec) != 0)
+        return -1;
+    m->spec_option = opt->name;
+    m->spec_mode = mode;
+    return 0;
+}
+
+int cli_material_take(cli_material_args *m, const char *cmd,
+                      const cli_option *opt, const char *value)
+{
+    switch (opt->id) {
+    case MAT_MATERIAL:
+        /* It is the base whatever its position, so a second one could
+         * only be a mistake. */
+        if (m->preset) {
+            cli_error(cmd, "--material given twice ('%s' and '%s')",
+                      m->preset, value);
+            return -1;
+        }
+        if (!tsb_preset_find(value)) {
+            unknown_preset(cmd, value);
+            return -1;
+        }
+        m->preset = value;
+        return 0;
+    case MAT_C:
+        m->has_c = 1;
+        return cli_double(cmd, opt->name, value, CLI_NONNEG, &m->c);
+    case MAT_N:
+        m->has_n = 1;
+        return cli_double_rgb(cmd, opt->name, value, CLI_POSITIVE, m->n);
+    case MAT_K:
+        m->has_k = 1;
+        return cli_double_rgb(cmd, opt->name, value, CLI_NONNEG, m->k);
+    case MAT_DIFFUSE:
+        m->has_diffuse = 1;
+        return cli_double_rgb(cmd, opt->name, value, CLI_NONNEG, m->diffuse);
+    case MAT_G:
+        return take_specular(m, cmd, opt, value, TSB_SPEC_G);
+    case MAT_SPECULAR:
+        return take_specular(m, cmd, opt, value, TSB_SPEC_ABSOLUTE);
+    case MAT_KS:
+        return take_specular(m, cmd, opt, value, TSB_SPEC_KS);
+    case MAT_EFFECTS:
+        if (tsb_effects_parse(value, &m->effects) != TSB_OK) {
+            cli_error(cmd,
+                      "--effects: '%s' is not a list of fresnel, masking, "
+                      "diffuse (each at most once) or 'none'",
+                      value);
+            return -1;
+        }
+        m->has_effects = 1;
+        return 0;
+    }
+    cli_error(cmd, "%s: not a material option", opt->name);
+    return -1;
+}
+
+static void copy3(double to[TSB_CHANNELS], const double from[TSB_CHANNELS])
+{
+    memcpy(to, from, sizeof(double) * TSB_CHANNELS);
+}
+
+int cli_material_build(const cli_material_args *a, const char *cmd,
+                       tsb_path path, tsb_model *model)
+{
+    const tsb_preset *p =
+        tsb_preset_find(a->preset ? a->preset : TSB_DEFAULT_PRESET);
+    tsb_material m;
+    const char *problem;
+    tsb_status st;
+
+    if (!p) /* only if the library lost its default preset */
+        return cli_usage(cmd, "no material '%s'",
+                         a->preset ? a->preset : TSB_DEFAULT_PRESET);
+    m = p->material;
+    if (a->has_c)
+        m.c = a->c;
+    if (a->has_n)
+        copy3(m.n, a->n);
+    if (a->has_k)
+        copy3(m.k, a->k);
+    if (a->has_diffuse)
+        copy3(m.rho_d, a->diffuse);
+    if (a->has_effects)
+        m.effects = a->effects;
+    /* Last, so that g multiplies the final rho_d and k_s uses the final
+     * c: a preset given by g keeps its g when --diffuse changes rho_d. */
+    st = a->spec_option
+             ? tsb_material_set_specular(&m, a->spec_mode, a->spec)
+             : tsb_material_set_specular(&m, p->spec_mode, p->spec_value);
+    if (st == TSB_OK)
+        st = tsb_model_init(model, &m, path);
+    if (st != TSB_OK) {
+        problem = tsb_material_problem(&m);
+        return cli_usage(cmd, "invalid material: %s: %s",
+                         problem ? problem : "specular", tsb_strerror(st));
+    }
+    return CLI_OK;
+}

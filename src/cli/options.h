@@ -1,0 +1,43 @@
+/* options.h - the MATERIAL OPTIONS, the same for every command that takes
+ * them: collected while scanning (cli_material_take, called by args.c),
+ * then turned into a checked model in one fixed order
+ * (cli_material_build). */
+#ifndef TSB_CLI_OPTIONS_H
+#define TSB_CLI_OPTIONS_H
+
+#include "cli.h"
+
+#include <tsbrdf.h>
+
+/* What the user gave; every value already range-checked. */
+typedef struct cli_material_args {
+    const char *preset;          /* --material, NULL: TSB_DEFAULT_PRESET */
+    int has_c, has_n, has_k, has_diffuse, has_effects;
+    double c;
+    double n[TSB_CHANNELS], k[TSB_CHANNELS], diffuse[TSB_CHANNELS];
+    unsigned effects;
+    const char *spec_option;     /* "--g", "--specular", "--ks" or NULL  */
+    tsb_spec_mode spec_mode;
+    double spec[TSB_CHANNELS];
+} cli_material_args;
+
+/* The table of material options (for the scanner and the help). */
+extern const cli_option cli_material_options[];
+
+/* Nothing given: the default preset as it is. */
+void cli_material_init(cli_material_args *m);
+
+/* Records one material option. Prints the problem and returns -1 on a bad
+ * value or a conflict (the caller adds the usage hint). */
+int cli_material_take(cli_material_args *m, const char *cmd,
+                      const cli_option *opt, const char *value);
+
+/* The model: the preset (or the default), then --c, --n, --k, --diffuse,
+ * --effects, then the specular level (the user's --g/--specular/--ks, else
+ * the preset's own form and value) resolved last so that g sees the final
+ * rho_d and k_s the final c. Returns CLI_OK, or CLI_USAGE after printing
+ * which parameter the library found out of range. */
+int cli_material_build(const cli_material_args *m, const char *cmd,
+                       tsb_path path, tsb_model *model);
+
+#endif

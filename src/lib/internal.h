@@ -38,6 +38,10 @@ tsb_status tsb_safe_open(tsb_safe_file *f, const char *path, tsb_diag *diag);
 /* Writes n bytes; TSB_ERR_IO with the system error in diag. */
 tsb_status tsb_safe_write(tsb_safe_file *f, const void *data, size_t n,
                           tsb_diag *diag);
+/* Writes n bytes at a byte offset without moving the file position
+ * (pwrite), so that threads may write their parts in any order. */
+tsb_status tsb_safe_write_at(tsb_safe_file *f, const void *data, size_t n,
+                             long long offset, tsb_diag *diag);
 /* Flushes, fsyncs, closes and renames over the target. On failure the
  * temporary is removed. */
 tsb_status tsb_safe_commit(tsb_safe_file *f, tsb_diag *diag);

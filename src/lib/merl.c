@@ -228,29 +228,38 @@ static int cancelled(bake_job *job)
     return v;
 }
 
-/* Adds rho of one sample point to acc; nothing below the horizon and
- * nothing where masking is off and the point is exactly grazing (no finite
- * value: the bin then stores 0, see formats/merl-binary.md). */
-static void add_point(const tsb_model *m, const half_sample *h,
-                      const diff_sample *d, double cos_p,
-                      double acc[TSB_CHANNELS])
+/* Adds rho of the sample points (h, d, phi[k * n + c]) of one row to the
+ * accumulators acc[ch * NP + k]: everything that depends only on theta_h
+ * and theta_d (D, F, s F D, m = 2 cos(alpha) / cos(psi')) is taken once per
+ * row. Nothing is added below the horizon, nor where masking is off and a
+ * point is exactly grazing (no finite value: the bin stores 0, see
+ * formats/merl-binary.md). */
+static void add_row(const tsb_model *m, const half_sample *h,
+                    const diff_sample *d, const double *phi, int n,
+                    double *acc)
 {
-    tsb_pair p;
-    merl_cosines(h->cos_h, h->sin_h, d->cos_d, d->sin_d, cos_p, &p.cos_i,
-                 &p.cos_o);
-    if (!(p.cos_i > 0.0) || !(p.cos_o >= 0.0)) return;
-    p.cos_h = h->cos_h;
-    p.sin_h = h->sin_h;
-    p.cos_d = d->cos_d;
-    p.sin_d = d->sin_d;
-    p.alpha_deg = h->alpha_deg;
-    p.above = 1;
-    int divergent;
-    double q = tsb_model_q(m, &p, &divergent);
-    if (divergent) return;
-    double rho[TSB_CHANNELS];
-    tsb_model_combine(m, d->F, h->D, q, rho);
-    for (int c = 0; c < TSB_CHANNELS; ++c) acc[c] += rho[c];
+    const int masking = (m->mat.effects & TSB_EFFECT_MASKING) != 0;
+    const int diffuse = (m->mat.effects & TSB_EFFECT_DIFFUSE) != 0;
+    const double mm = 2.0 * h->cos_h / d->cos_d;
+    double rd[TSB_CHANNELS], sfd[TSB_CHANNELS];
+    for (int c = 0; c < TSB_CHANNELS; ++c) {
+        rd[c] = diffuse ? m->mat.rho_d[c] : 0.0;
+        sfd[c] = m->mat.s[c] * d->F[c] * h->D; /* as tsb_model_combine */
+    }
+    for (int k = 0; k < NP; ++k) {
+        for (int c = 0; c < n; ++c) {
+            double ci, co;
+            merl_cosines(h->cos_h, h->sin_h, d->cos_d, d->sin_d,
+                         phi[k * n + c], &ci, &co);
+            if (!(ci > 0.0) || !(co >= 0.0)) continue;
+            int divergent;
+            double q = tsb_q_of(ci < co ? ci : co, ci < co ? co : ci, mm,
+                                masking, &divergent);
+            if (divergent) continue;
+            for (int ch = 0; ch < TSB_CHANNELS; ++ch)
+                acc[ch * NP + k] += rd[ch] + sfd[ch] * q;
+        }
+    }
 }
 
 /* The same through the model's general evaluator, for the paper path,
@@ -294,26 +303,31 @@ static void bake_slab(bake_job *job, int i, double *out, size_t stride)
     const int n = job->n;
     const double points = (double)n * n * n;
     const int general = job->model->path != TSB_PATH_VECTOR;
+    double acc[TSB_CHANNELS * NP];
     for (int j = 0; j < ND; ++j) {
         if (cancelled(job)) return; /* stop within a row of the cancel */
-        double *row = out + (size_t)j * NP;
-        for (int k = 0; k < NP; ++k) {
-            double acc[TSB_CHANNELS] = { 0.0, 0.0, 0.0 };
-            for (int a = 0; a < n; ++a) {
-                const half_sample *h = &job->half[i * n + a];
-                for (int b = 0; b < n; ++b) {
-                    const diff_sample *d = &job->diff[j * n + b];
+        memset(acc, 0, sizeof acc);
+        for (int a = 0; a < n; ++a) {
+            for (int b = 0; b < n; ++b) {
+                if (!general) {
+                    add_row(job->model, &job->half[i * n + a],
+                            &job->diff[j * n + b], job->phi, n, acc);
+                    continue;
+                }
+                for (int k = 0; k < NP; ++k) {
                     for (int c = 0; c < n; ++c) {
-                        if (general)
-                            add_point_general(job, i, j, k, a, b, c, acc);
-                        else
-                            add_point(job->model, h, d, job->phi[k * n + c],
-                                      acc);
+                        double rho[TSB_CHANNELS] = { 0.0, 0.0, 0.0 };
+                        add_point_general(job, i, j, k, a, b, c, rho);
+                        for (int ch = 0; ch < TSB_CHANNELS; ++ch)
+                            acc[ch * NP + k] += rho[ch];
                     }
                 }
             }
-            for (int ch = 0; ch < TSB_CHANNELS; ++ch) {
-                double rho = acc[ch] / points; /* the mean; exact for n = 1 */
+        }
+        double *row = out + (size_t)j * NP;
+        for (int ch = 0; ch < TSB_CHANNELS; ++ch) {
+            for (int k = 0; k < NP; ++k) {
+                double rho = n == 1 ? acc[ch * NP + k] : acc[ch * NP + k] / points;
                 row[(size_t)ch * stride + (size_t)k] = rho / merl_scale[ch];
             }
         }
@@ -619,17 +633,21 @@ static tsb_status read_error(tsb_diag *diag, const char *path, int errnum)
     return TSB_ERR_IO;
 }
 
+int tsb_merl_header_ok(const unsigned char *h)
+{
+    return get_le32(h) == NH && get_le32(h + 4) == ND && get_le32(h + 8) == NP;
+}
+
 /* Checks the 12 header bytes: 90 90 180 as little-endian int32. */
 static tsb_status check_header(const unsigned char *h, const char *path,
                                tsb_diag *diag)
 {
+    if (tsb_merl_header_ok(h)) return TSB_OK;
     int32_t d[3] = { get_le32(h), get_le32(h + 4), get_le32(h + 8) };
-    if (d[0] == NH && d[1] == ND && d[2] == NP) return TSB_OK;
     /* A table written big-endian shows the right dimensions reversed. */
     unsigned char r[HEADER_BYTES];
     for (int t = 0; t < HEADER_BYTES; ++t) r[t] = h[(t / 4) * 4 + 3 - t % 4];
-    int swapped = get_le32(r) == NH && get_le32(r + 4) == ND &&
-                  get_le32(r + 8) == NP;
+    int swapped = tsb_merl_header_ok(r);
     tsb_diag_set(diag, "'%s': header is %ld %ld %ld, a MERL table has 90 90 180%s",
                  path, (long)d[0], (long)d[1], (long)d[2],
                  swapped ? " (this file is big-endian)" : "");

@@ -41,19 +41,18 @@ tsb_status tsb_model_init(tsb_model *model, const tsb_material *material,
 
 double tsb_model_q(const tsb_model *m, const tsb_pair *p, int *divergent)
 {
-    if (divergent) *divergent = 0;
-    if (!p->above) return 0.0;
-    double lo = p->cos_i < p->cos_o ? p->cos_i : p->cos_o;
-    double hi = p->cos_i < p->cos_o ? p->cos_o : p->cos_i;
-    if (!(m->mat.effects & TSB_EFFECT_MASKING)) {
-        if (!(lo > 0.0)) {
-            if (divergent) *divergent = 1;
-            return 0.0;
-        }
-        return 1.0 / (lo * hi);
+    int div;
+    double q = 0.0;
+    if (p->above) {
+        double lo = p->cos_i < p->cos_o ? p->cos_i : p->cos_o;
+        double hi = p->cos_i < p->cos_o ? p->cos_o : p->cos_i;
+        q = tsb_q_of(lo, hi, 2.0 * p->cos_h / p->cos_d,
+                     (m->mat.effects & TSB_EFFECT_MASKING) != 0, &div);
+    } else {
+        div = 0;
     }
-    double mm = 2.0 * p->cos_h / p->cos_d;
-    return mm * lo >= 1.0 ? 1.0 / (lo * hi) : mm / hi;
+    if (divergent) *divergent = div;
+    return q;
 }
 
 double tsb_model_fresnel(const tsb_model *m, int ch, double cos_d)

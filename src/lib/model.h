@@ -5,6 +5,28 @@
 
 #include "tsbrdf.h"
 
+#include <float.h>
+
+/* G / (cos psi cos th) from the smaller and larger of cos psi, cos th and
+ * m = 2 cos(alpha) / cos(psi') (vector form of G, see model.c): G =
+ * min(1, m lo), so q = 1 / (lo hi) if m lo >= 1, else m / hi. With masking
+ * off q = 1 / (lo hi), with no finite value at lo = 0 (*divergent = 1,
+ * result 0). Inline: the bakers call it per cell. */
+static inline double tsb_q_of(double lo, double hi, double m, int masking,
+                              int *divergent)
+{
+    *divergent = 0;
+    if (!masking) {
+        double q = lo > 0.0 ? 1.0 / lo / hi : 0.0;
+        if (!(lo > 0.0) || !(q <= DBL_MAX)) {
+            *divergent = 1;
+            return 0.0;
+        }
+        return q;
+    }
+    return (m * lo >= 1.0 ? 1.0 / lo : m) / hi;
+}
+
 /* G / (cos psi cos th) along the vector path, after the masking effect
  * (masking off: 1 / (cos psi cos th)). 0 below the horizon. Sets *divergent
  * (if not NULL) to 1 when masking is off and a direction is grazing, where

@@ -46,6 +46,7 @@ set(TSB_LIB_SOURCES
   src/lib/material.c
   src/lib/materials.c
   src/lib/model.c
+  src/lib/long_double.c
   src/lib/merl.c
   src/lib/safe_file.c
 )

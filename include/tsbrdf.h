@@ -343,6 +343,19 @@ tsb_status tsb_eval_ratio_deg(const tsb_model *model, double psi_deg,
                               double theta_deg, double phi_deg,
                               double ratio[TSB_CHANNELS]);
 
+/* The reference: the paper's path (eq. 14 angles, Table I, eqs. 21, F, D)
+ * evaluated in long double from the same source as the double paths, so
+ * that a difference between them is rounding alone. The tests and
+ * `tsbrdf bench` measure the double paths against it. Same conventions,
+ * horizon rule and effects as tsb_eval_deg; model->path is ignored. */
+tsb_status tsb_eval_reference_deg(const tsb_model *model, double psi_deg,
+                                  double theta_deg, double phi_deg,
+                                  long double rho[TSB_CHANNELS]);
+
+/* G / cos th along the same long double path (0 below the horizon). */
+tsb_status tsb_g_over_cos_reference_deg(double psi_deg, double theta_deg,
+                                        double phi_deg, long double *value);
+
 /* ------------------------------------------------------------------ */
 /* Progress and cancellation (for long bakes).                          */
 /* ------------------------------------------------------------------ */

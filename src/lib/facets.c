@@ -10,11 +10,10 @@
 
 #include <math.h>
 
-double tsb_facet_D(double c_per_deg, double alpha_deg)
-{
-    double t = c_per_deg * alpha_deg;
-    return exp(-t * t);
-}
+#include "real_double.h"
+#include "paper_real.h"
+#include "facets.inc"
+#include "real_undef.h"
 
 /* 8-point Gauss-Legendre nodes and weights on [-1, 1]. */
 static const double gl_x[4] = {

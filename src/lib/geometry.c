@@ -18,45 +18,9 @@
 #include <math.h>
 #include <string.h>
 
-/* Reduces a zenith angle to [0, 180] degrees; returns 1 if the direction's
- * azimuth flipped by 180 degrees. */
-static int canon_zenith(double *z)
-{
-    int flip = 0;
-    double r = fmod(*z, 360.0);          /* exact, in (-360, 360) */
-    if (r < 0.0) { r = -r; flip = !flip; }
-    if (r > 180.0) { r = 360.0 - r; flip = !flip; } /* exact (Sterbenz) */
-    *z = r;
-    return flip;
-}
-
-tsb_status tsb_canon_angles(double psi_deg, double theta_deg, double phi_deg,
-                            tsb_canon *a)
-{
-    if (!a) return TSB_ERR_NULL;
-    if (!isfinite(psi_deg) || !isfinite(theta_deg) || !isfinite(phi_deg))
-        return TSB_ERR_RANGE;
-    int flip = canon_zenith(&psi_deg) ^ canon_zenith(&theta_deg);
-    a->psi = psi_deg;
-    a->theta = theta_deg;
-    tsb_sincos_deg(psi_deg, &a->sp, &a->cp);
-    tsb_sincos_deg(theta_deg, &a->st, &a->ct);
-    tsb_sincos_deg(phi_deg, &a->sf, &a->cf);
-    double hs, hc;
-    tsb_sincos_deg(0.5 * phi_deg, &hs, &hc);
-    a->sf2 = hs * hs;
-    a->cf2 = hc * hc;
-    if (flip) {
-        double t = a->sf2;
-        a->sf = -a->sf;
-        a->cf = -a->cf;
-        a->sf2 = a->cf2;
-        a->cf2 = t;
-    }
-    tsb_sincos_deg(0.5 * (theta_deg + psi_deg), &a->sm, &a->cm);
-    tsb_sincos_deg(0.5 * (theta_deg - psi_deg), &a->sh, &a->ch);
-    return TSB_OK;
-}
+#include "real_double.h"
+#include "canon.inc"
+#include "real_undef.h"
 
 static double norm3(const double v[3])
 {

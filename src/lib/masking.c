@@ -15,75 +15,10 @@
 
 #include <math.h>
 
-/* Eqs. (21) in closed form, and divided by |cos b|. */
-/* |cos b|, exactly 0 at b = +-pi/2 (where cos(M_PI/2) would be 6e-17). */
-static double abs_cos(double b)
-{
-    return fabs(b) >= 0.5 * TSB_PI ? 0.0 : fabs(cos(b));
-}
-
-/* G <= 1 holds exactly; rounding may overshoot by an ulp, so clamp. */
-static double eq21_closed(double a, double b)
-{
-    double x = 0.5 * (b - a);
-    double p = fabs(cos(x)) * abs_cos(b), q = fabs(sin(x) * sin(b));
-    double g = p + q > 0.0 ? 2.0 * p / (p + q) : 0.0;
-    return g < 1.0 ? g : 1.0;
-}
-
-static double eq21_closed_over_cos(double a, double b)
-{
-    double x = 0.5 * (b - a);
-    double cx = fabs(cos(x)), cb = abs_cos(b);
-    double p = cx * cb, q = fabs(sin(x) * sin(b));
-    double v = p + q > 0.0 ? 2.0 * cx / (p + q) : 0.0;
-    return cb > 0.0 && v * cb > 1.0 ? 1.0 / cb : v;
-}
-
-static double clamp_half_pi(double v)
-{
-    const double h = 0.5 * TSB_PI;
-    return v > h ? h : (v < -h ? -h : v);
-}
-
-/* Which row of Table I holds (psi_p, th_p). */
-enum g_region { G_ONE, G_MASK, G_SHADOW };
-
-static enum g_region table1_region(double psi_p, double theta_p)
-{
-    const double pi = TSB_PI;
-    if (theta_p >= (psi_p + pi) / 3.0) return G_MASK;      /* eq. (17) */
-    if (psi_p <= 0.25 * pi) {
-        if (theta_p <= (psi_p - pi) / 3.0) return G_MASK;  /* eq. (18) */
-        return G_ONE;
-    }
-    if (theta_p <= -psi_p) return G_MASK;
-    if (theta_p <= 3.0 * psi_p - pi) return G_SHADOW;      /* eq. (19) */
-    return G_ONE;
-}
-
-double tsb_g_table1(double psi_p, double theta_p)
-{
-    psi_p = fabs(clamp_half_pi(psi_p));
-    theta_p = clamp_half_pi(theta_p);
-    switch (table1_region(psi_p, theta_p)) {
-    case G_MASK: return eq21_closed(psi_p, theta_p);
-    case G_SHADOW: return eq21_closed(theta_p, psi_p); /* interchanged */
-    default: return 1.0;
-    }
-}
-
-double tsb_g_table1_over_cos(double psi_p, double theta_p)
-{
-    psi_p = fabs(clamp_half_pi(psi_p));
-    theta_p = clamp_half_pi(theta_p);
-    switch (table1_region(psi_p, theta_p)) {
-    case G_MASK: return eq21_closed_over_cos(psi_p, theta_p);
-    /* In the shadowing and G = 1 rows |th_p| < pi/2, so cos th_p > 0. */
-    case G_SHADOW: return eq21_closed(theta_p, psi_p) / cos(theta_p);
-    default: return 1.0 / cos(theta_p);
-    }
-}
+#include "real_double.h"
+#include "paper_real.h"
+#include "masking_table1.inc"
+#include "real_undef.h"
 
 static double eq21b_A(double a, double b)
 {

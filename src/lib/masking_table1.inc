@@ -1,0 +1,76 @@
+/* masking_table1.inc - G of Table I with eqs. (21) in closed form, in one
+ * precision (template: see real_double.h, real_ld.h; the derivation is in
+ * masking.c). */
+/* Eqs. (21) in closed form, and divided by |cos b|. */
+/* |cos b|, exactly 0 at b = +-pi/2 (where cos(M_PI/2) would be 6e-17). */
+static REAL RNAME(abs_cos)(REAL b)
+{
+    return RFN(fabs)(b) >= RLIT(0.5) * REAL_PI ? RLIT(0.0) : RFN(fabs)(RFN(cos)(b));
+}
+
+/* G <= 1 holds exactly; rounding may overshoot by an ulp, so clamp. */
+static REAL RNAME(eq21_closed)(REAL a, REAL b)
+{
+    REAL x = RLIT(0.5) * (b - a);
+    REAL p = RFN(fabs)(RFN(cos)(x)) * RNAME(abs_cos)(b), q = RFN(fabs)(RFN(sin)(x) * RFN(sin)(b));
+    REAL g = p + q > RLIT(0.0) ? RLIT(2.0) * p / (p + q) : RLIT(0.0);
+    return g < RLIT(1.0) ? g : RLIT(1.0);
+}
+
+static REAL RNAME(eq21_closed_over_cos)(REAL a, REAL b)
+{
+    REAL x = RLIT(0.5) * (b - a);
+    REAL cx = RFN(fabs)(RFN(cos)(x)), cb = RNAME(abs_cos)(b);
+    REAL p = cx * cb, q = RFN(fabs)(RFN(sin)(x) * RFN(sin)(b));
+    REAL v = p + q > RLIT(0.0) ? RLIT(2.0) * cx / (p + q) : RLIT(0.0);
+    return cb > RLIT(0.0) && v * cb > RLIT(1.0) ? RLIT(1.0) / cb : v;
+}
+
+static REAL RNAME(clamp_half_pi)(REAL v)
+{
+    const REAL h = RLIT(0.5) * REAL_PI;
+    return v > h ? h : (v < -h ? -h : v);
+}
+
+/* Which row of Table I holds (psi_p, th_p). */
+#ifndef TSB_G_REGION_DEFINED
+#define TSB_G_REGION_DEFINED
+enum g_region { G_ONE, G_MASK, G_SHADOW };
+#endif
+
+static enum g_region RNAME(table1_region)(REAL psi_p, REAL theta_p)
+{
+    const REAL pi = REAL_PI;
+    if (theta_p >= (psi_p + pi) / RLIT(3.0)) return G_MASK;      /* eq. (17) */
+    if (psi_p <= RLIT(0.25) * pi) {
+        if (theta_p <= (psi_p - pi) / RLIT(3.0)) return G_MASK;  /* eq. (18) */
+        return G_ONE;
+    }
+    if (theta_p <= -psi_p) return G_MASK;
+    if (theta_p <= RLIT(3.0) * psi_p - pi) return G_SHADOW;      /* eq. (19) */
+    return G_ONE;
+}
+
+REAL RNAME(tsb_g_table1)(REAL psi_p, REAL theta_p)
+{
+    psi_p = RFN(fabs)(RNAME(clamp_half_pi)(psi_p));
+    theta_p = RNAME(clamp_half_pi)(theta_p);
+    switch (RNAME(table1_region)(psi_p, theta_p)) {
+    case G_MASK: return RNAME(eq21_closed)(psi_p, theta_p);
+    case G_SHADOW: return RNAME(eq21_closed)(theta_p, psi_p); /* interchanged */
+    default: return RLIT(1.0);
+    }
+}
+
+REAL RNAME(tsb_g_table1_over_cos)(REAL psi_p, REAL theta_p)
+{
+    psi_p = RFN(fabs)(RNAME(clamp_half_pi)(psi_p));
+    theta_p = RNAME(clamp_half_pi)(theta_p);
+    switch (RNAME(table1_region)(psi_p, theta_p)) {
+    case G_MASK: return RNAME(eq21_closed_over_cos)(psi_p, theta_p);
+    /* In the shadowing and G = 1 rows |th_p| < pi/2, so cos th_p > 0. */
+    case G_SHADOW: return RNAME(eq21_closed)(theta_p, psi_p) / RFN(cos)(theta_p);
+    default: return RLIT(1.0) / RFN(cos)(theta_p);
+    }
+}
+

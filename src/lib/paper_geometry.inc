@@ -1,0 +1,59 @@
+/* paper_geometry.inc - the spherical triangle of reflection, eq. (14), in
+ * one precision (template: see real_double.h, real_ld.h; the derivation is
+ * in paper_geometry.c). */
+tsb_status RNAME(tsb_paper_angles_canon)(const RNAME(tsb_canon) *a,
+                                         RNAME(tsb_paper_angles) *out)
+{
+    REAL sst = a->st * a->sp;
+
+    /* psi' (eq. 14a). */
+    REAL s2 = a->sh * a->sh + sst * a->cf2;
+    REAL c2 = a->cm * a->cm + sst * a->sf2;
+    REAL psi_d = RFN(atan2)(RFN(sqrt)(s2), RFN(sqrt)(c2));
+    REAL sd = RFN(sin)(psi_d);
+
+    /* beta_1 (eq. 14e): cos th sin psi + cos psi sin th cos ph without
+     * cancellation, as sin(psi+th) - 2 cos psi sin th sin^2(ph/2) or
+     * sin(psi-th) + 2 cos psi sin th cos^2(ph/2). */
+    REAL bx = a->cf >= RLIT(0.0)
+        ? RLIT(2.0) * a->sm * a->cm - RLIT(2.0) * a->cp * a->st * a->sf2
+        : -RLIT(2.0) * a->sh * a->ch + RLIT(2.0) * a->cp * a->st * a->cf2;
+    REAL by = a->sf * a->st;
+    REAL beta1 = (bx == RLIT(0.0) && by == RLIT(0.0)) ? RLIT(0.0) : RFN(atan2)(by, bx);
+    REAL sb1 = RFN(sin)(RLIT(0.5) * beta1);
+
+    /* alpha (eq. 14b), haversine form. */
+    REAL psi = a->psi * (REAL_PI / RLIT(180.0));
+    REAL shalf = RFN(sin)(RLIT(0.5) * (psi - psi_d));
+    REAL hav = shalf * shalf + a->sp * sd * sb1 * sb1;
+    REAL alpha = RLIT(2.0) * RFN(asin)(RFN(sqrt)(hav < RLIT(1.0) ? hav : RLIT(1.0)));
+
+    /* gamma = pi - beta_2 (eq. 14f), from the laws of sines and cosines in
+     * the triangle Z Q V; the cosine part written as
+     * sin(psi - psi') + 2 cos psi sin psi' sin^2(beta_1/2). */
+    REAL gy = RFN(sin)(beta1) * sd;
+    REAL gx = RFN(sin)(psi - psi_d) + RLIT(2.0) * a->cp * sd * sb1 * sb1;
+    REAL gr = RFN(hypot)(gx, gy);
+    REAL cos_g = RLIT(1.0), sin_g = RLIT(0.0);  /* alpha = 0: any plane; take ph's */
+    if (gr > RLIT(0.0)) { cos_g = gx / gr; sin_g = gy / gr; }
+    REAL beta2 = REAL_PI - RFN(atan2)(sin_g, cos_g);
+    REAL cos_b2 = -cos_g;
+
+    /* Projections (eq. 14c). */
+    REAL psi_p = RFN(atan2)(a->sp * RFN(fabs)(cos_b2), a->cp);
+    REAL theta_p = psi_p + (cos_b2 >= RLIT(0.0) ? RLIT(2.0) : -RLIT(2.0)) * alpha;
+    /* |w_o projected on the plane (z, h)|: w_o . u' = sin th cos(ph - beta_2)
+     * and cos(ph - beta_2) = -cos ph cos gamma + sin ph sin gamma. */
+    REAL cpb = -a->cf * cos_g + a->sf * sin_g;
+    REAL proj = RFN(hypot)(a->ct, a->st * cpb);
+
+    out->psi = psi;
+    out->psi_d = psi_d;
+    out->alpha = alpha;
+    out->beta1 = beta1;
+    out->beta2 = beta2;
+    out->psi_p = psi_p;
+    out->theta_p = theta_p;
+    out->proj_o = proj;
+    return TSB_OK;
+}

@@ -13,6 +13,25 @@ project(tsbrdf VERSION ${TSB_MAJOR}.${TSB_MINOR}.${TSB_PATCH} LANGUAGES C)
 option(TSB_WERROR "Treat warnings as errors" OFF)
 option(TSB_TESTS "Build the test suite" ON)
 option(TSB_OPENMP "Use OpenMP when the compiler has it" ON)
+option(TSB_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
+option(TSB_FUZZ "Build the libFuzzer targets (clang; implies TSB_SANITIZE)" OFF)
+
+# Sanitizers apply to every target (library, program, tests), so they are
+# set before any target is made. Any report stops the program: a test that
+# triggers one fails. TSB_FUZZ also instruments the library for libFuzzer's
+# coverage; tests/fuzz links the fuzzer's main.
+if(TSB_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TSB_FUZZ needs clang (libFuzzer): -DCMAKE_C_COMPILER=clang")
+  endif()
+  set(TSB_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(TSB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -32,7 +51,8 @@ include(GNUInstallDirs)
 if(TSB_OPENMP)
   find_package(OpenMP COMPONENTS C)
 endif()
-find_package(OpenEXR CONFIG)
+# OpenEXR's C API (OpenEXRCore) writes the lobe images and reads any EXR.
+find_package(OpenEXR CONFIG REQUIRED)
 
 # ---------------------------------------------------------------- library
 set(TSB_LIB_SOURCES
@@ -47,8 +67,12 @@ set(TSB_LIB_SOURCES
   src/lib/materials.c
   src/lib/model.c
   src/lib/long_double.c
+  src/lib/albedo.c
   src/lib/merl.c
   src/lib/safe_file.c
+  src/lib/lobes.c
+  src/lib/exr_write.c
+  src/lib/info.c
 )
 
 add_library(tsbrdf_objects OBJECT ${TSB_LIB_SOURCES})
@@ -61,6 +85,9 @@ target_compile_definitions(tsbrdf_objects PRIVATE _POSIX_C_SOURCE=200809L)
 if(OpenMP_C_FOUND)
   target_link_libraries(tsbrdf_objects PUBLIC OpenMP::OpenMP_C)
 endif()
+# The imported target marks OpenEXR's headers as system headers (they use
+# C11 anonymous unions, which -pedantic would flag in our C99).
+target_link_libraries(tsbrdf_objects PRIVATE OpenEXR::OpenEXRCore)
 
 add_library(tsbrdf SHARED $<TARGET_OBJECTS:tsbrdf_objects>)
 add_library(tsbrdf_static STATIC $<TARGET_OBJECTS:tsbrdf_objects>)
@@ -71,7 +98,7 @@ foreach(t tsbrdf tsbrdf_static)
   target_include_directories(${t} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(${t} PRIVATE m)
+  target_link_libraries(${t} PRIVATE OpenEXR::OpenEXRCore m)
   if(OpenMP_C_FOUND)
     target_link_libraries(${t} PRIVATE OpenMP::OpenMP_C)
   endif()
@@ -90,12 +117,63 @@ if(OpenMP_C_FOUND)
   target_link_libraries(tsbrdf_cli PRIVATE OpenMP::OpenMP_C)
 endif()
 
-install(TARGETS tsbrdf tsbrdf_static tsbrdf_cli
+# ---------------------------------------------------------------- install
+# Everything lands relative to the prefix, so `cmake --install build
+# --prefix DIR` works for any DIR. The program links the static library, so
+# it needs no rpath to find libtsbrdf.
+install(TARGETS tsbrdf tsbrdf_static
   EXPORT tsbrdfTargets
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS tsbrdf_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES include/tsbrdf.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+foreach(_sec 1 3)
+  file(GLOB _tsb_man CONFIGURE_DEPENDS man/*.${_sec})
+  if(_tsb_man)
+    install(FILES ${_tsb_man} DESTINATION ${CMAKE_INSTALL_MANDIR}/man${_sec})
+  endif()
+endforeach()
+
+# pkg-config: the prefix is found from the .pc file's own place, so the
+# installed tree can be moved. Static linking (--static) adds libm, OpenMP
+# and, through Requires.private, OpenEXR (Debian's module name; its libs
+# include OpenEXRCore).
+file(RELATIVE_PATH _tsb_pc_up "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+string(REGEX REPLACE "/$" "" _tsb_pc_up "${_tsb_pc_up}")
+set(TSB_PC_PREFIX "\${pcfiledir}/${_tsb_pc_up}")
+foreach(_d LIBDIR INCLUDEDIR)
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_${_d}}")
+    set(TSB_PC_${_d} "${CMAKE_INSTALL_${_d}}")
+  else()
+    set(TSB_PC_${_d} "\${prefix}/${CMAKE_INSTALL_${_d}}")
+  endif()
+endforeach()
+set(TSB_PC_LIBS_PRIVATE "-lm")
+if(OpenMP_C_FOUND)
+  string(APPEND TSB_PC_LIBS_PRIVATE " ${OpenMP_C_FLAGS}")
+endif()
+configure_file(src/tsbrdf.pc.in tsbrdf.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tsbrdf.pc
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# CMake package: find_package(tsbrdf) gives tsbrdf::tsbrdf (shared) and
+# tsbrdf::tsbrdf_static.
+include(CMakePackageConfigHelpers)
+set(TSB_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/tsbrdf)
+set(TSB_HAVE_OPENMP 0)
+if(OpenMP_C_FOUND)
+  set(TSB_HAVE_OPENMP 1)
+endif()
+install(EXPORT tsbrdfTargets NAMESPACE tsbrdf:: DESTINATION ${TSB_CMAKE_DIR})
+configure_package_config_file(src/cmake/tsbrdfConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/tsbrdfConfig.cmake
+  INSTALL_DESTINATION ${TSB_CMAKE_DIR})
+write_basic_package_version_file(
+  ${CMAKE_CURRENT_BINARY_DIR}/tsbrdfConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tsbrdfConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/tsbrdfConfigVersion.cmake
+  DESTINATION ${TSB_CMAKE_DIR})
 
 # ---------------------------------------------------------------- tests
 if(TSB_TESTS)

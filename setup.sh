@@ -5,7 +5,8 @@
 #
 #   ./setup.sh run ARGS...   build, then run build/tsbrdf ARGS...
 #   ./setup.sh test          build with warnings as errors, run the whole suite
-#   ./setup.sh deps          only install the packages
+#   ./setup.sh deps [PKG...] only install the packages (and the extra
+#                            Debian packages PKG: CI's valgrind, clang)
 #   ./setup.sh build         only build (into ./build, or $TSB_BUILD_DIR)
 set -eu
 
@@ -43,7 +44,7 @@ build() {
 cmd=${1:-}
 [ $# -gt 0 ] && shift
 case "$cmd" in
-    deps) deps ;;
+    deps) packages="$packages $*"; deps ;;
     build) deps; build ;;
     run) deps; build >/dev/null; exec "$build/tsbrdf" "$@" ;;
     test)
@@ -51,5 +52,5 @@ case "$cmd" in
         build ON
         cd "$build" && ctest --output-on-failure --timeout 600 -j "$(nproc 2>/dev/null || echo 2)"
         ;;
-    *) say "usage: ./setup.sh run ARGS... | test | deps | build"; exit 2 ;;
+    *) say "usage: ./setup.sh run ARGS... | test | deps [PKG...] | build"; exit 2 ;;
 esac

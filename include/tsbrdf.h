@@ -167,6 +167,9 @@ typedef struct tsb_paper_angles {
     double psi_p;     /* projection of psi on the plane (z, h), eq. (14c)     */
     double theta_p;   /* projection of th on that plane                       */
     double proj_o;    /* |projection of w_o on that plane|: cos th_p / cos th */
+    double cos_psi_d; /* cos psi', cos psi_p, cos th_p, from the quantities */
+    double cos_psi_p; /* the angles come from, not from the angles: they    */
+    double cos_theta_p; /* keep their digits where the angles near 90 deg */
 } tsb_paper_angles;
 
 /* Eq. (14) for paper angles in degrees. For w_i above the horizon and w_o
@@ -356,6 +359,21 @@ tsb_status tsb_eval_reference_deg(const tsb_model *model, double psi_deg,
 tsb_status tsb_g_over_cos_reference_deg(double psi_deg, double theta_deg,
                                         double phi_deg, long double *value);
 
+/* The directional-hemispherical reflectance (albedo) for light from psi
+ * (degrees, in [0, 90)): A = int rho cos th d(omega_o) over the outgoing
+ * hemisphere, per channel, with error[c] an estimate of its quadrature
+ * error (the larger difference between the rules with N, N/2 and N/4
+ * samples). The diffuse
+ * term contributes pi rho_d exactly; the specular term is integrated over
+ * the facet normal with `samples` Gauss-Legendre points per axis (0: the
+ * default; else 16 to TSB_ALBEDO_MAX_SAMPLES). Cost: about 1.3 samples^2
+ * evaluations. The vector path is used whatever model->path says. */
+#define TSB_ALBEDO_DEFAULT_SAMPLES 256
+#define TSB_ALBEDO_MAX_SAMPLES 8192
+tsb_status tsb_albedo_deg(const tsb_model *model, double psi_deg, int samples,
+                          double albedo[TSB_CHANNELS],
+                          double error[TSB_CHANNELS]);
+
 /* ------------------------------------------------------------------ */
 /* Progress and cancellation (for long bakes).                          */
 /* ------------------------------------------------------------------ */
@@ -444,6 +462,164 @@ void tsb_merl_half_diff(double theta_in, double phi_in, double theta_out,
  * times the scale), for standard coordinates in radians. */
 void tsb_merl_lookup(const double *table, double theta_in, double phi_in,
                      double theta_out, double phi_out, double rgb[3]);
+
+/* ------------------------------------------------------------------ */
+/* EXR lobe images and image slices (formats/exr-lobes.md).            */
+/* ------------------------------------------------------------------ */
+
+/* Lobes: one part per incidence angle psi, named "psi_<%g of psi>", each
+ * N x N pixels over the half-vector disk. Pixel (x, y), x to the right and
+ * y down from the top-left corner, has its centre at
+ *     (u, v) = (2 (x + 0.5) / N - 1, 1 - 2 (y + 0.5) / N);
+ * where u^2 + v^2 < 1 the half vector is h = (u, v, sqrt(1 - u^2 - v^2)),
+ * w_i = (-sin psi, 0, cos psi) and w_o = 2 (w_i . h) h - w_i. Channels R, G,
+ * B hold rho (1/sr, no cosine factor); A is 1 where the pixel is inside the
+ * disk and w_o is above the horizon, else 0 with R = G = B = 0.
+ *
+ * Slices (Burley's image slice, as Disney BRDF Explorer shows it): one part
+ * per phi_d, named "phid_<%g>", W x H pixels, theta_h along x and theta_d
+ * along y (growing downward), at pixel centres, both from 0 to 90 degrees:
+ *     theta_h = (x + 0.5) / W * 90 deg   (or ((x + 0.5) / W)^2 * 90 deg
+ *                                         with the MERL spacing),
+ *     theta_d = (y + 0.5) / H * 90 deg,
+ * directions from the inverse of the MERL mapping (tsb_merl_sample_dirs).
+ * Same channels as the lobes. */
+typedef enum tsb_exr_pixel {
+    TSB_EXR_FLOAT = 0, /* 32-bit float channels (default)                 */
+    TSB_EXR_HALF = 1   /* 16-bit half channels                            */
+} tsb_exr_pixel;
+
+/* Lossless compressions only. Values are the OpenEXR ones. */
+typedef enum tsb_exr_compression {
+    TSB_EXR_NONE = 0,
+    TSB_EXR_RLE = 1,
+    TSB_EXR_ZIPS = 2,
+    TSB_EXR_ZIP = 3,
+    TSB_EXR_PIZ = 4
+} tsb_exr_compression;
+
+#define TSB_EXR_MAX_SIZE 16384  /* largest N, W or H                      */
+#define TSB_EXR_MAX_PARTS 1024  /* most psi or phi_d values in one file   */
+#define TSB_EXR_DEFAULT_SIZE 256
+
+/* Options of an EXR bake. All zero means the defaults. */
+typedef struct tsb_exr_options {
+    int width;               /* N (lobes) or W (slices); 0: 256             */
+    int height;              /* slices only: H; 0: equal to W; lobes: 0    */
+    tsb_exr_pixel pixel;     /* FLOAT by default                           */
+    tsb_exr_compression compression; /* NONE by default                    */
+    int square_theta_h;      /* slices: theta_h = ((x + 0.5)/W)^2 * 90 deg  */
+    int threads;             /* 0: OpenMP's default; at most 1024          */
+    tsb_progress_fn progress;/* may be NULL                                */
+    void *progress_user;
+} tsb_exr_options;
+
+/* One lobe pixel: rgba[0..2] = rho (1/sr), rgba[3] = A (0 or 1), exactly
+ * the doubles the writer rounds into the file (the same code). A is 0 also
+ * where rho has no finite value (masking off, cos th exactly 0).
+ * TSB_ERR_RANGE (rgba all 0) for psi outside [0, 90), size outside 1 ..
+ * TSB_EXR_MAX_SIZE, (x, y) outside the image, or a model that
+ * tsb_model_init() did not make. */
+tsb_status tsb_lobe_pixel(const tsb_model *model, double psi_deg, int size,
+                          int x, int y, double rgba[4]);
+
+/* One slice pixel, same channels; width and height 1 .. TSB_EXR_MAX_SIZE
+ * each, phi_d in [0, 180], square_theta_h nonzero for the MERL spacing. */
+tsb_status tsb_slice_pixel(const tsb_model *model, double phi_d_deg,
+                           int width, int height, int square_theta_h, int x,
+                           int y, double rgba[4]);
+
+/* Writes the lobes of psi[0..count-1] (degrees, each in [0, 90), no two
+ * equal) as a multi-part EXR file: parallel across psi with OpenMP, chunks
+ * compressed in parallel and written in order, so the file is
+ * byte-identical for every thread count. Written to a temporary file beside
+ * path and renamed at the end; on failure or cancel nothing is left and an
+ * existing file is unchanged. Header attributes record the model, every
+ * parameter with its unit, the effects, the parameterization, psi and the
+ * tool's version (formats/exr-lobes.md). FLOAT stores each value rounded
+ * to the nearest float, HALF rounded once to the nearest half (from 65520
+ * up: +inf). Memory is a few chunks per thread, whatever count.
+ * Errors, each with its detail in diag: TSB_ERR_RANGE before anything is
+ * created (an angle out of range or given twice, two angles whose part
+ * names print alike with %g, count outside 1 .. TSB_EXR_MAX_PARTS, an
+ * option out of range: lobes need height = 0 and square_theta_h = 0),
+ * TSB_ERR_IO (the file), TSB_ERR_EXR (OpenEXR), TSB_ERR_NOMEM,
+ * TSB_ERR_CANCELLED. */
+tsb_status tsb_lobes_write(const tsb_model *model, const double *psi_deg,
+                           int count, const tsb_exr_options *opt,
+                           const char *path, tsb_diag *diag);
+
+/* The same for image slices at phi_d[0..count-1] (degrees, each in
+ * [0, 180], no two equal). */
+tsb_status tsb_slices_write(const tsb_model *model, const double *phi_d_deg,
+                            int count, const tsb_exr_options *opt,
+                            const char *path, tsb_diag *diag);
+
+/* ------------------------------------------------------------------ */
+/* What a file holds (tsbrdf info): a MERL table or any EXR file.       */
+/* ------------------------------------------------------------------ */
+typedef enum tsb_info_kind { TSB_INFO_MERL = 1, TSB_INFO_EXR = 2 } tsb_info_kind;
+
+typedef struct tsb_info_channel {
+    char name[64];
+    char type[16];            /* "half", "float", "uint", "double"         */
+    int x_sampling, y_sampling; /* EXR subsampling; MERL: 1, 1             */
+    unsigned long long count; /* cells counted: MERL 1,458,000; EXR the
+                                 full-resolution level (0 for deep parts) */
+    unsigned long long zeros, negatives, nonfinite; /* -0 counts as zero;
+                                 negatives and zeros are finite cells     */
+    double min, max;          /* over the finite cells; 0 if there are none */
+} tsb_info_channel;
+
+typedef struct tsb_info_attr {
+    char name[64];
+    char type[32];            /* the EXR attribute type name               */
+    char value[512];          /* the value as text (may be cut short)      */
+} tsb_info_attr;
+
+typedef struct tsb_info_part {
+    char name[64];            /* EXR part name ("" if none); MERL: "table" */
+    int width, height;        /* EXR data window size; MERL: 180 x 8100    */
+    char storage[16];         /* "scanline", "tiled", "deepscanline",
+                                 "deeptile"; MERL: "planar"                */
+    char compression[16];     /* "none", "zip", ... (OpenEXR's names)      */
+    int channel_count;
+    tsb_info_channel *channels;
+    int attr_count;
+    tsb_info_attr *attrs;
+} tsb_info_part;
+
+typedef struct tsb_info {
+    tsb_info_kind kind;
+    long long file_size;      /* bytes                                     */
+    int dims[3];              /* MERL: 90 90 180; EXR: 0                   */
+    int part_count;
+    tsb_info_part *parts;
+} tsb_info;
+
+/* Reads the file at path and fills a newly allocated description (free it
+ * with tsb_info_free; *info is NULL on failure). The kind is told by
+ * content, not by name: an EXR file by its magic number 76 2f 31 01; a MERL
+ * table by its header 90 90 180 or its size, then checked as
+ * tsb_merl_read() does (so a table of the wrong size is a truncated or
+ * oversized table, with that said in diag).
+ *   MERL: one part "table", channels R, G, B of type "double", with the
+ *   statistics of the values a reader sees: stored value times the
+ *   channel's scale (the -1 "no data" of measured tables is negative).
+ *   EXR: every part with its attributes (sorted by name, values as text:
+ *   shortest round-trip numbers, strings quoted with control characters
+ *   escaped, other types "<N bytes>") and channels. Every chunk of every
+ *   part and level is read and decoded, one chunk in memory at a time; the
+ *   statistics cover the full-resolution level; deep parts are listed and
+ *   their chunks located, but their values are not read (count 0).
+ * TSB_ERR_IO if the file cannot be opened or read, or is not a regular
+ * file (a directory, a pipe); TSB_ERR_FORMAT if it is neither kind, or is
+ * truncated or damaged anywhere, or a chunk decodes to more than 1 GiB;
+ * TSB_ERR_NOMEM. Reentrant: OpenEXR's messages go to diag, never to
+ * stderr. */
+tsb_status tsb_info_read(const char *path, tsb_info **info, tsb_diag *diag);
+/* Frees a description (NULL is fine). */
+void tsb_info_free(tsb_info *info);
 
 /* Frees memory returned by the library (NULL is fine). */
 void tsb_free(void *p);

@@ -12,6 +12,17 @@ else()
   set(TSB_CMOCKA ${CMOCKA_LIBRARIES})
 endif()
 
+# Under TSB_SANITIZE every test (and the program it runs, which inherits
+# the environment) stops at the first report, with a stack trace and exit
+# status 99, which no CLI test accepts; leaks are reports too (there are no
+# suppressions: libgomp and OpenEXR report none).
+set(TSB_TEST_ENV "CMOCKA_MESSAGE_OUTPUT=stdout")
+if(TSB_SANITIZE)
+  list(APPEND TSB_TEST_ENV
+    "ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:exitcode=99"
+    "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:exitcode=99")
+endif()
+
 function(tsb_test name)
   add_executable(${name} ${name}.c ${ARGN})
   target_compile_options(${name} PRIVATE ${TSB_WARNINGS})
@@ -20,9 +31,12 @@ function(tsb_test name)
     TSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
     ${PROJECT_SOURCE_DIR}/src/lib)
-  target_link_libraries(${name} PRIVATE tsbrdf_static ${TSB_CMOCKA} m)
+  # OpenEXRCore too: the EXR tests write and read files of their own with
+  # OpenEXR's C API (its imported target makes its headers system headers).
+  target_link_libraries(${name} PRIVATE tsbrdf_static OpenEXR::OpenEXRCore
+    ${TSB_CMOCKA} m)
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${TSB_TEST_ENV}")
 endfunction()
 
 file(GLOB _tsb_tests RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS test_*.c)
@@ -31,7 +45,29 @@ foreach(_t IN LISTS _tsb_tests)
   tsb_test(${_n})
 endforeach()
 
+# The fuzz targets' functions, run on the seed corpus and on every crash the
+# fuzzers found (tests/fuzz/regressions), in every build.
+target_sources(test_fuzz_regressions PRIVATE fuzz/fuzz_merl_read.c
+  fuzz/fuzz_info.c fuzz/fuzz_numbers.c fuzz/fuzz_file.c
+  ${PROJECT_SOURCE_DIR}/src/cli/numbers.c ${PROJECT_SOURCE_DIR}/src/cli/diag.c)
+target_compile_definitions(test_fuzz_regressions PRIVATE TSB_FUZZ_NO_ENTRY)
+target_include_directories(test_fuzz_regressions PRIVATE
+  ${PROJECT_SOURCE_DIR}/src/cli)
+if(TSB_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 # The benchmark is a program, not a test: it measures and asserts nothing.
+# lobes_engine times the EXR lobes' evaluation alone, for
+# tests/bench/lobes_speed.sh.
+add_executable(lobes_engine bench/lobes_engine.c)
+target_compile_options(lobes_engine PRIVATE ${TSB_WARNINGS})
+target_compile_definitions(lobes_engine PRIVATE _POSIX_C_SOURCE=200809L)
+target_include_directories(lobes_engine PRIVATE ${PROJECT_SOURCE_DIR}/src/lib)
+target_link_libraries(lobes_engine PRIVATE tsbrdf_static m)
+if(OpenMP_C_FOUND)
+  target_link_libraries(lobes_engine PRIVATE OpenMP::OpenMP_C)
+endif()
 
 # The public header alone, strict C99: compiling is the test; running it too.
 add_executable(header_alone header_alone.c)
@@ -39,3 +75,23 @@ set_target_properties(header_alone PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
 target_compile_options(header_alone PRIVATE -std=c99 -pedantic -Wall -Wextra -Werror)
 target_link_libraries(header_alone PRIVATE tsbrdf)
 add_test(NAME header_alone COMMAND header_alone)
+set_tests_properties(header_alone PROPERTIES ENVIRONMENT "${TSB_TEST_ENV}")
+
+# Install this build into a temporary prefix and build tests/embed/consumer.c
+# against it with pkg-config and with find_package; each must print what the
+# installed `tsbrdf eval` prints (tests/embed/run.sh).
+set(_tsb_pkg_config pkg-config)
+if(PKG_CONFIG_EXECUTABLE)
+  set(_tsb_pkg_config ${PKG_CONFIG_EXECUTABLE})
+endif()
+add_test(NAME install_embed
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/embed/run.sh ${PROJECT_BINARY_DIR}
+    ${CMAKE_C_COMPILER} ${_tsb_pkg_config} ${CMAKE_COMMAND} $<CONFIG>)
+set_tests_properties(install_embed PROPERTIES TIMEOUT 120)
+
+# A libtsbrdf.a built with the sanitizers links only into programs built
+# with the same -fsanitize flags, which install_embed's consumers are not:
+# that test runs in the other builds.
+if(TSB_SANITIZE AND TEST install_embed)
+  set_tests_properties(install_embed PROPERTIES DISABLED TRUE)
+endif()

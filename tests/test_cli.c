@@ -25,285 +25,12 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cli_run.h"
+#include "tsb_files.h"
+
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
-
-/* ------------------------------------------------------------------ */
-/* Running the program.                                                */
-/* ------------------------------------------------------------------ */
-
-typedef struct run_opts {
-    const char *input;       /* standard input, NULL: empty             */
-    const char *tmpdir;      /* TMPDIR for the program, NULL: inherited */
-    const char *stdout_path; /* stdout to this file instead of a pipe   */
-} run_opts;
-
-typedef struct run_result {
-    int status;  /* exit status, or 128 + signal number */
-    char *out;   /* standard output, NUL-terminated     */
-    char *err;   /* standard error, NUL-terminated      */
-    size_t out_len, err_len;
-} run_result;
-
-typedef struct child {
-    pid_t pid;
-    int in, out, err; /* our ends of its stdin, stdout, stderr */
-} child;
-
-static void child_exec(char *const argv[], const run_opts *o, int in[2],
-                       int out[2], int err[2])
-{
-    sigset_t none;
-
-    dup2(in[0], 0);
-    dup2(out[1], 1);
-    dup2(err[1], 2);
-    if (o && o->stdout_path) {
-        int fd = open(o->stdout_path, O_WRONLY);
-        if (fd < 0 || dup2(fd, 1) < 0)
-            _exit(126);
-    }
-    close(in[0]); close(in[1]); close(out[0]); close(out[1]);
-    close(err[0]); close(err[1]);
-    if (o && o->tmpdir)
-        setenv("TMPDIR", o->tmpdir, 1);
-    /* Whatever the test runner ignored or blocked, the program starts as
-     * it would from a terminal. */
-    signal(SIGPIPE, SIG_DFL);
-    signal(SIGINT, SIG_DFL);
-    signal(SIGTERM, SIG_DFL);
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, NULL);
-    execv(argv[0], argv);
-    _exit(127);
-}
-
-/* Starts the program with args (NULL-terminated, without the program). */
-static child spawn(const char *const *args, const run_opts *o)
-{
-    char *argv[64];
-    int in[2], out[2], err[2], n = 0;
-    child c;
-
-    argv[n++] = (char *)TSB_CLI_PATH;
-    while (args[n - 1] && n < 63) {
-        argv[n] = (char *)args[n - 1];
-        n++;
-    }
-    argv[n] = NULL;
-    assert_int_equal(pipe(in), 0);
-    assert_int_equal(pipe(out), 0);
-    assert_int_equal(pipe(err), 0);
-    c.pid = fork();
-    assert_true(c.pid >= 0);
-    if (c.pid == 0)
-        child_exec(argv, o, in, out, err);
-    close(in[0]);
-    close(out[1]);
-    close(err[1]);
-    c.in = in[1];
-    c.out = out[0];
-    c.err = err[0];
-    fcntl(c.in, F_SETFL, O_NONBLOCK);
-    return c;
-}
-
-static void append(char **buf, size_t *len, const char *data, size_t n)
-{
-    *buf = realloc(*buf, *len + n + 1);
-    assert_non_null(*buf);
-    memcpy(*buf + *len, data, n);
-    *len += n;
-    (*buf)[*len] = '\0';
-}
-
-/* Feeds input, reads both outputs until they close, and waits. */
-static void collect(child *c, const char *input, run_result *r)
-{
-    size_t in_len = input ? strlen(input) : 0, in_done = 0;
-    int wstatus;
-
-    memset(r, 0, sizeof *r);
-    append(&r->out, &r->out_len, "", 0);
-    append(&r->err, &r->err_len, "", 0);
-    if (in_len == 0) {
-        close(c->in);
-        c->in = -1;
-    }
-    while (c->out >= 0 || c->err >= 0) {
-        struct pollfd p[3];
-        int *fds[3], n = 0, i;
-        if (c->in >= 0) { p[n].fd = c->in; p[n].events = POLLOUT; fds[n++] = &c->in; }
-        if (c->out >= 0) { p[n].fd = c->out; p[n].events = POLLIN; fds[n++] = &c->out; }
-        if (c->err >= 0) { p[n].fd = c->err; p[n].events = POLLIN; fds[n++] = &c->err; }
-        if (poll(p, (nfds_t)n, -1) < 0) {
-            assert_int_equal(errno, EINTR);
-            continue;
-        }
-        for (i = 0; i < n; i++) {
-            char buf[65536];
-            ssize_t k;
-            if (!p[i].revents)
-                continue;
-            if (*fds[i] == c->in) {
-                k = write(c->in, input + in_done, in_len - in_done);
-                if (k > 0)
-                    in_done += (size_t)k;
-                if ((k < 0 && errno != EAGAIN) || in_done == in_len) {
-                    close(c->in); /* done, or the program stopped reading */
-                    c->in = -1;
-                }
-                continue;
-            }
-            k = read(*fds[i], buf, sizeof buf);
-            if (k > 0) {
-                if (*fds[i] == c->out)
-                    append(&r->out, &r->out_len, buf, (size_t)k);
-                else
-                    append(&r->err, &r->err_len, buf, (size_t)k);
-            } else if (k == 0 || errno != EINTR) {
-                close(*fds[i]);
-                *fds[i] = -1;
-            }
-        }
-    }
-    if (c->in >= 0)
-        close(c->in);
-    assert_int_equal(waitpid(c->pid, &wstatus, 0), c->pid);
-    r->status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus)
-                                   : 128 + WTERMSIG(wstatus);
-}
-
-static void run_v(run_result *r, const run_opts *o, const char *const *args)
-{
-    child c = spawn(args, o);
-    collect(&c, o ? o->input : NULL, r);
-}
-
-static void run_free(run_result *r)
-{
-    free(r->out);
-    free(r->err);
-    r->out = r->err = NULL;
-}
-
-#define ARGS(...) ((const char *const[]){__VA_ARGS__, NULL})
-#define RUN(r, ...) run_v((r), NULL, ARGS(__VA_ARGS__))
-#define RUN_IN(r, text, ...)                                                 \
-    do {                                                                     \
-        run_opts o_ = {(text), NULL, NULL};                                  \
-        run_v((r), &o_, ARGS(__VA_ARGS__));                                  \
-    } while (0)
-
-/* ------------------------------------------------------------------ */
-/* Checks.                                                             */
-/* ------------------------------------------------------------------ */
-
-#define assert_contains(hay, needle)                                         \
-    do {                                                                     \
-        const char *h_ = (hay), *n_ = (needle);                              \
-        if (!strstr(h_, n_)) {                                               \
-            print_error("expected \"%s\" in:\n%s\n", n_, h_);                \
-            fail();                                                          \
-        }                                                                    \
-    } while (0)
-
-/* Every line of stderr is a diagnostic "tsbrdf: ...". */
-static void assert_diagnostics(const char *err)
-{
-    const char *line = err;
-    assert_true(err[0] != '\0');
-    while (*line) {
-        if (strncmp(line, "tsbrdf: ", 8) != 0) {
-            print_error("a line of stderr does not start 'tsbrdf: ':\n%s\n",
-                        err);
-            fail();
-        }
-        line = strchr(line, '\n');
-        if (!line)
-            break;
-        line++;
-    }
-}
-
-/* A failed run: its status, nothing on stdout, the diagnostic. */
-static void assert_failed(const run_result *r, int status, const char *needle)
-{
-    if (r->status != status) {
-        print_error("exit status %d, expected %d; stderr:\n%s\n", r->status,
-                    status, r->err);
-        fail();
-    }
-    assert_string_equal(r->out, "");
-    assert_diagnostics(r->err);
-    assert_contains(r->err, needle);
-    if (status == 2)
-        assert_contains(r->err, "try 'tsbrdf");
-}
-
-static void assert_ok(const run_result *r)
-{
-    if (r->status != 0) {
-        print_error("exit status %d; stderr:\n%s\n", r->status, r->err);
-        fail();
-    }
-    assert_string_equal(r->err, "");
-}
-
-static int count_entries(const char *dir)
-{
-    DIR *d = opendir(dir);
-    struct dirent *e;
-    int n = 0;
-
-    assert_non_null(d);
-    while ((e = readdir(d)) != NULL)
-        if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0)
-            n++;
-    closedir(d);
-    return n;
-}
-
-static long file_size(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0 ? (long)st.st_size : -1;
-}
-
-static void write_file(const char *path, const void *data, size_t n)
-{
-    FILE *f = fopen(path, "wb");
-    assert_non_null(f);
-    assert_int_equal(fwrite(data, 1, n, f), n);
-    assert_int_equal(fclose(f), 0);
-}
-
-static char *read_whole(const char *path, size_t *n)
-{
-    FILE *f = fopen(path, "rb");
-    char *buf = NULL;
-    size_t len = 0;
-    char chunk[65536];
-    size_t k;
-
-    assert_non_null(f);
-    append(&buf, &len, "", 0);
-    while ((k = fread(chunk, 1, sizeof chunk, f)) > 0)
-        append(&buf, &len, chunk, k);
-    fclose(f);
-    *n = len;
-    return buf;
-}
-
-static void assert_file_is(const char *path, const char *text)
-{
-    size_t n;
-    char *got = read_whole(path, &n);
-    assert_int_equal(n, strlen(text));
-    assert_memory_equal(got, text, n);
-    free(got);
-}
 
 /* ------------------------------------------------------------------ */
 /* Fixtures: a fresh directory per test; one baked table per group.    */
@@ -314,40 +41,12 @@ typedef struct fixture {
     char out[600]; /* dir/out.binary: where failing bakes point */
 } fixture;
 
-static void make_temp_dir(char *buf, size_t len)
-{
-    const char *base = getenv("TMPDIR");
-    snprintf(buf, len, "%s/tsbrdf-test-cli.XXXXXX",
-             base && base[0] ? base : "/tmp");
-    assert_non_null(mkdtemp(buf));
-}
-
-static void remove_tree(const char *path)
-{
-    DIR *d = opendir(path);
-    struct dirent *e;
-
-    if (!d) {
-        remove(path);
-        return;
-    }
-    while ((e = readdir(d)) != NULL) {
-        char sub[1024];
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-            continue;
-        snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
-        remove_tree(sub);
-    }
-    closedir(d);
-    rmdir(path);
-}
-
 static int setup(void **state)
 {
     fixture *f = calloc(1, sizeof *f);
     if (!f)
         return -1;
-    make_temp_dir(f->dir, sizeof f->dir);
+    make_temp_dir(f->dir, sizeof f->dir, "test-cli");
     snprintf(f->out, sizeof f->out, "%s/out.binary", f->dir);
     *state = f;
     return 0;
@@ -368,7 +67,7 @@ static int group_setup(void **state)
 {
     run_result r;
     (void)state;
-    make_temp_dir(group_dir, sizeof group_dir);
+    make_temp_dir(group_dir, sizeof group_dir, "test-cli");
     snprintf(table_path, sizeof table_path, "%s/table.binary", group_dir);
     RUN(&r, "bake", "-o", table_path);
     if (r.status != 0) {
@@ -493,7 +192,7 @@ static void test_command_help(void **state)
                                       "standard input"));
     check_command_help("materials", ARGS("c", "wavelength"));
     check_command_help("bench", ARGS("--threads-list", "--supersample-list",
-                                     "--repeat", "TMPDIR", "default 5"));
+                                     "--repeat", "TMPDIR", "default 3"));
 }
 
 static void test_command_help_no_material(void **state)
@@ -698,8 +397,11 @@ static void test_bad_bench_options(void **state)
     RUN(&r, "bench", "--supersample-list", "17");
     assert_failed(&r, 2, "--supersample-list: 17 is out of range");
     run_free(&r);
-    RUN(&r, "bench", "--c", "1");
-    assert_failed(&r, 2, "unknown option '--c'");
+    RUN(&r, "bench", "--frobnicate");
+    assert_failed(&r, 2, "unknown option '--frobnicate'");
+    run_free(&r);
+    RUN(&r, "bench", "--c", "-1");
+    assert_failed(&r, 2, "--c: -1 is out of range");
     run_free(&r);
 }
 
@@ -1314,11 +1016,12 @@ static void test_bench_runs_and_cleans(void **state)
     run_result r;
 
     run_v(&r, &o,
-          ARGS("bench", "--threads-list", "1", "--supersample-list", "1",
+          ARGS("bench", "--quick", "--threads-list", "1", "--supersample-list", "1",
                "--repeat", "1"));
     assert_ok(&r);
-    assert_contains(r.out, "threads");
-    assert_contains(r.out, "write 34992012 bytes");
+    assert_contains(r.out, "merl-threads");
+    assert_contains(r.out, "merl-write");
+    assert_contains(r.out, "34992012");
     assert_int_equal(count_entries(f->dir), 0);
     run_free(&r);
 }

@@ -195,6 +195,48 @@ static void effects_are_neutral_terms(void **state)
     assert_true(rho[0] == 0 && rho[1] == 0 && rho[2] == 0);
 }
 
+/* An effect that is off gives exactly the value with its term neutral:
+ * diffuse off is bit for bit rho_d = 0, masking off is bit for bit the
+ * value wherever G = 1, and fresnel off reports F = 1 exactly. */
+static void effects_off_are_exact(void **state)
+{
+    (void)state;
+    tsb_material on = rgb_material(TSB_EFFECTS_ALL), zero = on, off = on;
+    for (int c = 0; c < 3; ++c) zero.rho_d[c] = 0.0;
+    off.effects &= ~TSB_EFFECT_DIFFUSE;
+    tsb_material nomask = on;
+    nomask.effects &= ~TSB_EFFECT_MASKING;
+    tsb_material nofres = on;
+    nofres.effects &= ~TSB_EFFECT_FRESNEL;
+    tsb_model mon, mzero, moff, mnomask, mnofres;
+    tsb_model_init(&mon, &on, TSB_PATH_VECTOR);
+    tsb_model_init(&mzero, &zero, TSB_PATH_VECTOR);
+    tsb_model_init(&moff, &off, TSB_PATH_VECTOR);
+    tsb_model_init(&mnomask, &nomask, TSB_PATH_VECTOR);
+    tsb_model_init(&mnofres, &nofres, TSB_PATH_VECTOR);
+    long g_one = 0;
+    for (double psi = 0; psi < 90; psi += 4.3)
+        for (double th = 0; th < 90; th += 3.7)
+            for (double ph = -180; ph <= 180; ph += 15) {
+                double a[3], b[3], c1[3], d[3];
+                tsb_eval_deg(&mzero, psi, th, ph, a);
+                tsb_eval_deg(&moff, psi, th, ph, b);
+                for (int c = 0; c < 3; ++c) assert_true(a[c] == b[c]);
+                tsb_pair p;
+                tsb_pair_from_angles(psi, th, ph, &p);
+                if (tsb_g_vector(&p) == 1.0) {
+                    tsb_eval_deg(&mon, psi, th, ph, c1);
+                    tsb_eval_deg(&mnomask, psi, th, ph, d);
+                    for (int c = 0; c < 3; ++c) assert_true(c1[c] == d[c]);
+                    ++g_one;
+                }
+                tsb_terms t;
+                tsb_eval_terms(&mnofres, &p, &t);
+                for (int c = 0; c < 3; ++c) assert_true(t.F[c] == 1.0);
+            }
+    assert_true(g_one > 1000);
+}
+
 /* Eq. (23) is the paper's ratio; with F = 1, g = 2/3, c = 0.05 (Fig. 8) it
  * is (g [G/cos th] D + cos psi) / (g / cos psi + cos psi). */
 static void ratio_is_eq23(void **state)
@@ -262,6 +304,7 @@ int main(void)
         cmocka_unit_test(grazing_limit_exact),
         cmocka_unit_test(hard_cases),
         cmocka_unit_test(effects_are_neutral_terms),
+        cmocka_unit_test(effects_off_are_exact),
         cmocka_unit_test(ratio_is_eq23),
         cmocka_unit_test(model_checks_arguments),
     };

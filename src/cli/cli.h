@@ -49,8 +49,14 @@ int cli_bake(const cli_command *self, int argc, char **argv);
 int cli_lookup(const cli_command *self, int argc, char **argv);
 int cli_materials(const cli_command *self, int argc, char **argv);
 int cli_bench(const cli_command *self, int argc, char **argv);
+int cli_lobes(const cli_command *self, int argc, char **argv);
+int cli_slice(const cli_command *self, int argc, char **argv);
+int cli_info(const cli_command *self, int argc, char **argv);
+int cli_albedo(const cli_command *self, int argc, char **argv);
+int cli_plot(const cli_command *self, int argc, char **argv);
 extern const cli_help cli_eval_help, cli_bake_help, cli_lookup_help,
-    cli_materials_help, cli_bench_help;
+    cli_materials_help, cli_bench_help, cli_lobes_help, cli_slice_help,
+    cli_info_help, cli_albedo_help, cli_plot_help;
 
 /* Prints the full help of a command (help.c). */
 void cli_help_print(const cli_command *cmd, FILE *out);

@@ -147,3 +147,24 @@ int cli_int_list(const char *cmd, const char *what, const char *text,
     *count = n;
     return 0;
 }
+
+int cli_double_list(const char *cmd, const char *what, const char *text,
+                    cli_bound bound, double *out, int max, int *count)
+{
+    char *copy = NULL, **items = malloc(sizeof *items * (size_t)(max > 0 ? max : 1));
+    int n = 0, i, rc;
+
+    if (!items) {
+        cli_error(cmd, "%s: out of memory", what);
+        return -1;
+    }
+    rc = split_list(cmd, what, text, &copy, items, max, &n);
+    for (i = 0; rc == 0 && i < n; i++)
+        rc = cli_double(cmd, what, items[i], bound, &out[i]);
+    free(copy);
+    free(items);
+    if (rc != 0)
+        return -1;
+    *count = n;
+    return 0;
+}

@@ -32,4 +32,9 @@ int cli_double_rgb(const char *cmd, const char *what, const char *text,
 int cli_int_list(const char *cmd, const char *what, const char *text,
                  long lo, long hi, int *out, int max, int *count);
 
+/* One to max finite doubles (each as cli_double), comma-separated; the
+ * list may be long (max is not limited). */
+int cli_double_list(const char *cmd, const char *what, const char *text,
+                    cli_bound bound, double *out, int max, int *count);
+
 #endif

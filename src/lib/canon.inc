@@ -35,7 +35,15 @@ tsb_status RNAME(tsb_canon_angles)(REAL psi_deg, REAL theta_deg,
         a->sf2 = a->cf2;
         a->cf2 = t;
     }
-    RNAME(tsb_sincos_deg)(RLIT(0.5) * (theta_deg + psi_deg), &a->sm, &a->cm);
+    if (theta_deg >= RLIT(45.0) && psi_deg >= RLIT(45.0)) {
+        /* Both near grazing: (th + psi) / 2 near 90 would round to an ulp of
+         * 90, a large relative error of its small cosine; 90 - th and
+         * 90 - psi are exact here (Sterbenz), so take the complement. */
+        REAL u = RLIT(0.5) * ((RLIT(90.0) - theta_deg) + (RLIT(90.0) - psi_deg));
+        RNAME(tsb_sincos_deg)(u, &a->cm, &a->sm);
+    } else {
+        RNAME(tsb_sincos_deg)(RLIT(0.5) * (theta_deg + psi_deg), &a->sm, &a->cm);
+    }
     RNAME(tsb_sincos_deg)(RLIT(0.5) * (theta_deg - psi_deg), &a->sh, &a->ch);
     return TSB_OK;
 }

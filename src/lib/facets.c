@@ -15,11 +15,12 @@
 #include "facets.inc"
 #include "real_undef.h"
 
-/* 8-point Gauss-Legendre nodes and weights on [-1, 1]. */
-static const double gl_x[4] = {
+/* 8-point Gauss-Legendre nodes (+-x) and weights on [-1, 1], shared with
+ * the albedo quadrature (internal.h). */
+const double tsb_gl8_x[4] = {
     0.1834346424956498049394761, 0.5255324099163289858177390,
     0.7966664774136267395915539, 0.9602898564975362316835609 };
-static const double gl_w[4] = {
+const double tsb_gl8_w[4] = {
     0.3626837833783619829651504, 0.3137066458778872873379622,
     0.2223810344533744705443560, 0.1012285362903762591525314 };
 
@@ -41,8 +42,8 @@ double tsb_facet_norm(double c_per_deg)
     for (int p = 0; p < panels; ++p) {
         double mid = (p + 0.5) * h, half = 0.5 * h, part = 0.0;
         for (int q = 0; q < 4; ++q) {
-            part += gl_w[q] * (z_integrand(c_per_deg, mid - half * gl_x[q]) +
-                               z_integrand(c_per_deg, mid + half * gl_x[q]));
+            part += tsb_gl8_w[q] * (z_integrand(c_per_deg, mid - half * tsb_gl8_x[q]) +
+                               z_integrand(c_per_deg, mid + half * tsb_gl8_x[q]));
         }
         sum += part * half;
     }

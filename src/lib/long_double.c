@@ -20,16 +20,17 @@
 
 /* G / (cos psi cos th) along the paper path; *divergent as tsb_model_q. */
 static long double q_ld(const tsb_canon_ld *a, int masking, long double *g_over_cos,
-                        long double *psi_d, long double *alpha_deg, int *divergent)
+                        long double *cos_psi_d, long double *alpha_deg, int *divergent)
 {
     tsb_paper_angles_ld p;
     tsb_paper_angles_canon_ld(a, &p);
-    *psi_d = p.psi_d;
+    *cos_psi_d = p.cos_psi_d;
     *alpha_deg = p.alpha * (180.0L / REAL_PI);
     *divergent = 0;
     long double goc;
     if (masking) {
-        goc = tsb_g_table1_over_cos_ld(p.psi_p, p.theta_p) / p.proj_o;
+        goc = tsb_g_table1_over_cos_c_ld(p.psi_p, p.theta_p, p.cos_psi_p,
+                                         p.cos_theta_p) / p.proj_o;
     } else if (a->ct > 0) {
         goc = 1.0L / a->ct;
     } else {
@@ -57,7 +58,7 @@ tsb_status tsb_eval_reference_deg(const tsb_model *model, double psi_deg,
                          &psi_d, &alpha_deg, &divergent);
     if (divergent) return TSB_ERR_DIVERGENT;
     long double D = tsb_facet_D_ld(m->c, alpha_deg);
-    long double cd = cosl(psi_d);
+    long double cd = psi_d; /* cos psi' */
     for (int c = 0; c < TSB_CHANNELS; ++c) {
         long double F = (m->effects & TSB_EFFECT_FRESNEL)
                             ? tsb_fresnel_ld(cd, m->n[c], m->k[c]) : 1.0L;

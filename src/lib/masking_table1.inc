@@ -1,26 +1,29 @@
 /* masking_table1.inc - G of Table I with eqs. (21) in closed form, in one
  * precision (template: see real_double.h, real_ld.h; the derivation is in
  * masking.c). */
-/* Eqs. (21) in closed form, and divided by |cos b|. */
-/* |cos b|, exactly 0 at b = +-pi/2 (where cos(M_PI/2) would be 6e-17). */
+/* Eqs. (21) in closed form, and divided by |cos b|.
+ * |cos b|, exactly 0 at b = +-pi/2 (where cos(M_PI/2) would be 6e-17). */
 static REAL RNAME(abs_cos)(REAL b)
 {
     return RFN(fabs)(b) >= RLIT(0.5) * REAL_PI ? RLIT(0.0) : RFN(fabs)(RFN(cos)(b));
 }
 
-/* G <= 1 holds exactly; rounding may overshoot by an ulp, so clamp. */
-static REAL RNAME(eq21_closed)(REAL a, REAL b)
+/* G <= 1 holds exactly; rounding may overshoot by an ulp, so clamp.
+ * cb = |cos b|, given by the caller: near b = +-pi/2 cos(b) of the angle
+ * has an absolute error of an ulp of pi/2, which is a large relative error
+ * of a small cosine, and G is proportional to it. */
+static REAL RNAME(eq21_closed)(REAL a, REAL b, REAL cb)
 {
     REAL x = RLIT(0.5) * (b - a);
-    REAL p = RFN(fabs)(RFN(cos)(x)) * RNAME(abs_cos)(b), q = RFN(fabs)(RFN(sin)(x) * RFN(sin)(b));
+    REAL p = RFN(fabs)(RFN(cos)(x)) * cb, q = RFN(fabs)(RFN(sin)(x) * RFN(sin)(b));
     REAL g = p + q > RLIT(0.0) ? RLIT(2.0) * p / (p + q) : RLIT(0.0);
     return g < RLIT(1.0) ? g : RLIT(1.0);
 }
 
-static REAL RNAME(eq21_closed_over_cos)(REAL a, REAL b)
+static REAL RNAME(eq21_closed_over_cos)(REAL a, REAL b, REAL cb)
 {
     REAL x = RLIT(0.5) * (b - a);
-    REAL cx = RFN(fabs)(RFN(cos)(x)), cb = RNAME(abs_cos)(b);
+    REAL cx = RFN(fabs)(RFN(cos)(x));
     REAL p = cx * cb, q = RFN(fabs)(RFN(sin)(x) * RFN(sin)(b));
     REAL v = p + q > RLIT(0.0) ? RLIT(2.0) * cx / (p + q) : RLIT(0.0);
     return cb > RLIT(0.0) && v * cb > RLIT(1.0) ? RLIT(1.0) / cb : v;
@@ -51,26 +54,36 @@ static enum g_region RNAME(table1_region)(REAL psi_p, REAL theta_p)
     return G_ONE;
 }
 
+/* G / cos th_p with |cos psi_p| and |cos th_p| given accurately by the
+ * caller (the paper path has them from the projections themselves). */
+REAL RNAME(tsb_g_table1_over_cos_c)(REAL psi_p, REAL theta_p, REAL cos_psi_p,
+                                    REAL cos_theta_p)
+{
+    psi_p = RFN(fabs)(RNAME(clamp_half_pi)(psi_p));
+    theta_p = RNAME(clamp_half_pi)(theta_p);
+    switch (RNAME(table1_region)(psi_p, theta_p)) {
+    case G_MASK: return RNAME(eq21_closed_over_cos)(psi_p, theta_p, cos_theta_p);
+    /* In the shadowing and G = 1 rows |th_p| < pi/2, so cos th_p > 0. */
+    case G_SHADOW:
+        return RNAME(eq21_closed)(theta_p, psi_p, cos_psi_p) / cos_theta_p;
+    default: return RLIT(1.0) / cos_theta_p;
+    }
+}
+
 REAL RNAME(tsb_g_table1)(REAL psi_p, REAL theta_p)
 {
     psi_p = RFN(fabs)(RNAME(clamp_half_pi)(psi_p));
     theta_p = RNAME(clamp_half_pi)(theta_p);
     switch (RNAME(table1_region)(psi_p, theta_p)) {
-    case G_MASK: return RNAME(eq21_closed)(psi_p, theta_p);
-    case G_SHADOW: return RNAME(eq21_closed)(theta_p, psi_p); /* interchanged */
+    case G_MASK: return RNAME(eq21_closed)(psi_p, theta_p, RNAME(abs_cos)(theta_p));
+    case G_SHADOW: /* interchanged */
+        return RNAME(eq21_closed)(theta_p, psi_p, RNAME(abs_cos)(psi_p));
     default: return RLIT(1.0);
     }
 }
 
 REAL RNAME(tsb_g_table1_over_cos)(REAL psi_p, REAL theta_p)
 {
-    psi_p = RFN(fabs)(RNAME(clamp_half_pi)(psi_p));
-    theta_p = RNAME(clamp_half_pi)(theta_p);
-    switch (RNAME(table1_region)(psi_p, theta_p)) {
-    case G_MASK: return RNAME(eq21_closed_over_cos)(psi_p, theta_p);
-    /* In the shadowing and G = 1 rows |th_p| < pi/2, so cos th_p > 0. */
-    case G_SHADOW: return RNAME(eq21_closed)(theta_p, psi_p) / RFN(cos)(theta_p);
-    default: return RLIT(1.0) / RFN(cos)(theta_p);
-    }
+    return RNAME(tsb_g_table1_over_cos_c)(psi_p, theta_p, RNAME(abs_cos)(psi_p),
+                                          RNAME(abs_cos)(theta_p));
 }
-

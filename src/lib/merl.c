@@ -12,6 +12,7 @@
  * each bin costs a few multiplications and the model's q = G / (cos psi
  * cos th) (model.h), the only term that needs all three angles. */
 #include "internal.h"
+#include "merl.h"
 #include "model.h"
 
 #include <errno.h>
@@ -23,13 +24,6 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <unistd.h>
-
-#ifdef _OPENMP
-#include <omp.h>
-#define TSB_OMP(directive) _Pragma(#directive)
-#else
-#define TSB_OMP(directive)
-#endif
 
 /* The file stores IEEE-754 binary64; a host without 8-byte doubles cannot
  * use it byte for byte. */
@@ -69,15 +63,10 @@ static double theta_h_deg(double u)
     return r * r * 90.0;
 }
 
-/* cos psi and cos th of the pair with half vector h = (sin th_h, 0,
- * cos th_h) and difference vector d = (sin td cos pd, ., cos td):
- * w_in = R_y(th_h) d and w_out = R_y(th_h) (-d_x, -d_y, d_z), which is
- * 2 (h . w_in) h - w_in written without its cancellation. The bake and
- * tsb_merl_sample_dirs share this so that both put a bin on the same side
- * of the horizon. */
-static void merl_cosines(double cos_h, double sin_h, double cos_d,
-                         double sin_d, double cos_p, double *cos_i,
-                         double *cos_o)
+/* The bake, tsb_merl_sample_dirs and the EXR slices share this (merl.h),
+ * so that all put a sample on the same side of the horizon. */
+void tsb_merl_cosines(double cos_h, double sin_h, double cos_d, double sin_d,
+                      double cos_p, double *cos_i, double *cos_o)
 {
     double dx = sin_d * cos_p;
     *cos_i = cos_d * cos_h - dx * sin_h;
@@ -101,20 +90,28 @@ tsb_status tsb_merl_sample_dirs(int i, int j, int k, tsb_sample sample,
         return TSB_ERR_RANGE;
     if (a < 0 || a >= n || b < 0 || b >= n || c < 0 || c >= n)
         return TSB_ERR_RANGE;
+    tsb_merl_dirs(theta_h_deg(sub_position(i, sample, n, a)),
+                  sub_position(j, sample, n, b), sub_position(k, sample, n, c),
+                  w_in, w_out);
+    return TSB_OK;
+}
+
+void tsb_merl_dirs(double theta_h_deg, double theta_d_deg, double phi_d_deg,
+                   tsb_vec3 *w_in, tsb_vec3 *w_out)
+{
     double sh, ch, sd, cd, sp, cp;
-    tsb_sincos_deg(theta_h_deg(sub_position(i, sample, n, a)), &sh, &ch);
-    tsb_sincos_deg(sub_position(j, sample, n, b), &sd, &cd);
-    tsb_sincos_deg(sub_position(k, sample, n, c), &sp, &cp);
+    tsb_sincos_deg(theta_h_deg, &sh, &ch);
+    tsb_sincos_deg(theta_d_deg, &sd, &cd);
+    tsb_sincos_deg(phi_d_deg, &sp, &cp);
     double dx = sd * cp, dy = sd * sp;
     double ci, co;
-    merl_cosines(ch, sh, cd, sd, cp, &ci, &co);
+    tsb_merl_cosines(ch, sh, cd, sd, cp, &ci, &co);
     w_in->x = dx * ch + cd * sh;
     w_in->y = dy;
     w_in->z = ci;
     w_out->x = cd * sh - dx * ch;
     w_out->y = -dy;
     w_out->z = co;
-    return TSB_OK;
 }
 
 /* ------------------------------------------------------------------ */
@@ -206,20 +203,6 @@ static tsb_status check_options(const tsb_bake_options *opt)
     return TSB_OK;
 }
 
-/* The model must be one tsb_model_init() made: its tables index channels
- * by fresnel_src, so a stray value would read out of bounds. */
-static tsb_status check_model(const tsb_model *m)
-{
-    if (tsb_material_check(&m->mat) != TSB_OK) return TSB_ERR_RANGE;
-    if (m->path != TSB_PATH_VECTOR && m->path != TSB_PATH_PAPER)
-        return TSB_ERR_RANGE;
-    for (int c = 0; c < TSB_CHANNELS; ++c) {
-        int s = m->fresnel_src[c];
-        if (s < 0 || s > c || m->fresnel_src[s] != s) return TSB_ERR_RANGE;
-    }
-    return TSB_OK;
-}
-
 static int cancelled(bake_job *job)
 {
     int v;
@@ -244,13 +227,15 @@ static void add_row(const tsb_model *m, const half_sample *h,
     double rd[TSB_CHANNELS], sfd[TSB_CHANNELS];
     for (int c = 0; c < TSB_CHANNELS; ++c) {
         rd[c] = diffuse ? m->mat.rho_d[c] : 0.0;
-        sfd[c] = m->mat.s[c] * d->F[c] * h->D; /* as tsb_model_combine */
+        /* tsb_model_combine takes D q first against underflow; at a bin
+         * centre q <= ~1e5, so s F D underflows only where rho ~ 0 */
+        sfd[c] = m->mat.s[c] * d->F[c] * h->D;
     }
     for (int k = 0; k < NP; ++k) {
         for (int c = 0; c < n; ++c) {
             double ci, co;
-            merl_cosines(h->cos_h, h->sin_h, d->cos_d, d->sin_d,
-                         phi[k * n + c], &ci, &co);
+            tsb_merl_cosines(h->cos_h, h->sin_h, d->cos_d, d->sin_d,
+                             phi[k * n + c], &ci, &co);
             if (!(ci > 0.0) || !(co >= 0.0)) continue;
             int divergent;
             double q = tsb_q_of(ci < co ? ci : co, ci < co ? co : ci, mm,
@@ -474,7 +459,7 @@ static tsb_status start_job(bake_job *job, const tsb_model *model,
 {
     tsb_status st = check_options(*opt);
     if (st != TSB_OK) return st;
-    st = check_model(model);
+    st = tsb_model_check(model);
     if (st != TSB_OK) return st;
     if (!*opt) *opt = &default_options;
     memset(job, 0, sizeof *job);

@@ -12,6 +12,7 @@
 #include "geometry.h"
 #include "internal.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -35,6 +36,18 @@ tsb_status tsb_model_init(tsb_model *model, const tsb_material *material,
                 break;
             }
         }
+    }
+    return TSB_OK;
+}
+
+tsb_status tsb_model_check(const tsb_model *m)
+{
+    if (tsb_material_check(&m->mat) != TSB_OK) return TSB_ERR_RANGE;
+    if (m->path != TSB_PATH_VECTOR && m->path != TSB_PATH_PAPER)
+        return TSB_ERR_RANGE;
+    for (int c = 0; c < TSB_CHANNELS; ++c) {
+        int s = m->fresnel_src[c];
+        if (s < 0 || s > c || m->fresnel_src[s] != s) return TSB_ERR_RANGE;
     }
     return TSB_OK;
 }
@@ -75,7 +88,10 @@ void tsb_model_combine(const tsb_model *m, const double F[TSB_CHANNELS],
 {
     int diffuse = (m->mat.effects & TSB_EFFECT_DIFFUSE) != 0;
     for (int c = 0; c < TSB_CHANNELS; ++c)
-        rho[c] = (diffuse ? m->mat.rho_d[c] : 0.0) + m->mat.s[c] * F[c] * D * q;
+        /* D q first: D may be near the bottom of the range (1e-307 at
+         * c alpha = 26.6) while q is large near grazing; F D alone could
+         * underflow to a subnormal and lose the digits of a normal rho */
+        rho[c] = (diffuse ? m->mat.rho_d[c] : 0.0) + m->mat.s[c] * F[c] * (D * q);
 }
 
 /* q along the paper path, from eq. (14) angles and Table I:
@@ -87,7 +103,18 @@ static double paper_q(const tsb_model *m, double psi, double theta,
     *divergent = 0;
     tsb_paper_angles a;
     if (tsb_paper_angles_deg(psi, theta, phi, &a) != TSB_OK || !p->above) return 0.0;
-    return tsb_g_table1_over_cos(a.psi_p, a.theta_p) / a.proj_o / p->cos_i;
+    return tsb_g_table1_over_cos_c(a.psi_p, a.theta_p, a.cos_psi_p, a.cos_theta_p) /
+           a.proj_o / p->cos_i;
+}
+
+/* D q of eq. (12), in range: where D itself is subnormal (c alpha > 26.6
+ * degrees) but q is large (directions within ~1e-6 deg of the horizon) the
+ * product is a normal number that D alone cannot carry the digits of. */
+static double d_times_q(double c_per_deg, double alpha_deg, double D, double q)
+{
+    if (D >= DBL_MIN || !(q > 1.0)) return D * q;
+    double t = c_per_deg * alpha_deg;
+    return exp(log(q) - t * t);
 }
 
 /* Everything after the pair: the terms and their sum. */
@@ -104,7 +131,7 @@ static tsb_status eval_terms(const tsb_model *m, const tsb_pair *p, double q,
     tsb_model_fresnel3(m, p->cos_d, t->F);
     t->D = tsb_facet_D(m->mat.c, p->alpha_deg);
     t->g_over_cos = q;
-    tsb_model_combine(m, t->F, t->D, q, t->rho);
+    tsb_model_combine(m, t->F, d_times_q(m->mat.c, p->alpha_deg, t->D, q), 1.0, t->rho);
     return TSB_OK;
 }
 
@@ -129,7 +156,8 @@ tsb_status tsb_eval_pair(const tsb_model *model, const tsb_pair *pair,
     }
     double F[TSB_CHANNELS];
     tsb_model_fresnel3(model, pair->cos_d, F);
-    tsb_model_combine(model, F, tsb_facet_D(model->mat.c, pair->alpha_deg), q, rho);
+    double D = tsb_facet_D(model->mat.c, pair->alpha_deg);
+    tsb_model_combine(model, F, d_times_q(model->mat.c, pair->alpha_deg, D, q), 1.0, rho);
     return TSB_OK;
 }
 

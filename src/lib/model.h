@@ -27,6 +27,11 @@ static inline double tsb_q_of(double lo, double hi, double m, int masking,
     return (m * lo >= 1.0 ? 1.0 / lo : m) / hi;
 }
 
+/* TSB_OK if m is one tsb_model_init() made, else TSB_ERR_RANGE: the
+ * bakers index channels by fresnel_src, so a stray value would read out of
+ * bounds. */
+tsb_status tsb_model_check(const tsb_model *m);
+
 /* G / (cos psi cos th) along the vector path, after the masking effect
  * (masking off: 1 / (cos psi cos th)). 0 below the horizon. Sets *divergent
  * (if not NULL) to 1 when masking is off and a direction is grazing, where

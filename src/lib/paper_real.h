@@ -37,6 +37,7 @@ typedef struct RNAME(tsb_canon) {
 /* tsb_paper_angles in long double. */
 typedef struct tsb_paper_angles_ld {
     REAL psi, psi_d, alpha, beta1, beta2, psi_p, theta_p, proj_o;
+    REAL cos_psi_d, cos_psi_p, cos_theta_p;
 } tsb_paper_angles_ld;
 #endif
 
@@ -47,6 +48,8 @@ tsb_status RNAME(tsb_paper_angles_canon)(const RNAME(tsb_canon) *a,
                                          RNAME(tsb_paper_angles) *out);
 REAL RNAME(tsb_g_table1)(REAL psi_p, REAL theta_p);           /* masking_table1.inc */
 REAL RNAME(tsb_g_table1_over_cos)(REAL psi_p, REAL theta_p);
+REAL RNAME(tsb_g_table1_over_cos_c)(REAL psi_p, REAL theta_p, REAL cos_psi_p,
+                                    REAL cos_theta_p);
 REAL RNAME(tsb_fresnel)(REAL cos_i, REAL n, REAL k);           /* fresnel.inc */
 REAL RNAME(tsb_facet_D)(REAL c_per_deg, REAL alpha_deg);       /* facets.inc */
 

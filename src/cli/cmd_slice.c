@@ -1,0 +1,97 @@
+/* cmd_slice.c - "tsbrdf slice": Burley's image slices of the material,
+ * theta_h across and theta_d down, one EXR part per phi_d, in one library
+ * call (tsb_slices_write). */
+#include "cli.h"
+
+#include "exr_cmd.h"
+#include "numbers.h"
+
+#include <tsbrdf.h>
+
+#include <stdlib.h>
+#include <string.h>
+
+enum { SLICE_PHI_D = 1, SLICE_SIZE, SLICE_SQUARE };
+
+static const cli_option slice_options[] = {
+    CLI_EXR_OPTIONS,
+    {"--phi-d", NULL, "LIST", SLICE_PHI_D,
+     "difference azimuths phi_d in degrees, each in\n"
+     "[0, 180], no two alike, one part each in this\n"
+     "order (default 90)"},
+    {"--size", NULL, "W[xH]", SLICE_SIZE,
+     "W x H pixels per part (H = W if not given), each\n"
+     "1 to 16384 (default 256)"},
+    {"--square-theta-h", NULL, NULL, SLICE_SQUARE,
+     "the MERL spacing of theta_h, ((x + 0.5) / W)^2 * 90\n"
+     "degrees (default: linear, (x + 0.5) / W * 90)"},
+    {NULL, NULL, NULL, 0, NULL}};
+
+const cli_help cli_slice_help = {
+    "[MATERIAL OPTIONS] -o FILE.exr [--phi-d LIST] [--size W[xH]]\n"
+    "                   [--square-theta-h] [--half] [--compression NAME]\n"
+    "                   [--threads N]",
+    "Writes Burley's image slices of the material, as Disney BRDF Explorer\n"
+    "shows them, as a multi-part EXR file, one part per phi_d named\n"
+    "phid_<phi_d> (printed with %g: phid_90). Each part is W x H pixels:\n"
+    "theta_h grows along x and theta_d downward along y, both from 0 to 90\n"
+    "degrees at pixel centres, theta_h = (x + 0.5) / W * 90 (or\n"
+    "((x + 0.5) / W)^2 * 90 with --square-theta-h) and\n"
+    "theta_d = (y + 0.5) / H * 90. The directions are those of the inverse\n"
+    "MERL mapping (phi_h = 0), as 'tsbrdf bake' samples them. Channels R, G,\n"
+    "B hold rho (1/sr, no cosine factor); A is 1 where both directions are\n"
+    "above the horizon, else 0 with R = G = B = 0. Header attributes tsbrdf:*\n"
+    "record the model, its parameters with their units, the effects, the\n"
+    "mapping, phi_d and the version.\n\n" CLI_EXR_FILE_HELP,
+    slice_options, 1, CLI_EXR_EXIT_STATUS};
+
+/* "W" or "WxH". */
+static int parse_size(const char *cmd, const char *what, const char *text,
+                      int *width, int *height)
+{
+    const char *x = strchr(text, 'x');
+    char *w;
+    int rc;
+
+    if (!x)
+        return cli_int(cmd, what, text, 1, TSB_EXR_MAX_SIZE, width) != 0 ? -1 : 0;
+    if (x == text || x[1] == '\0' || strchr(x + 1, 'x')) {
+        cli_error(cmd, "%s: '%s' is not W or WxH", what, text);
+        return -1;
+    }
+    w = malloc((size_t)(x - text) + 1);
+    if (!w) {
+        cli_error(cmd, "%s: out of memory", what);
+        return -1;
+    }
+    memcpy(w, text, (size_t)(x - text));
+    w[x - text] = '\0';
+    rc = cli_int(cmd, what, w, 1, TSB_EXR_MAX_SIZE, width);
+    free(w);
+    if (rc == 0)
+        rc = cli_int(cmd, what, x + 1, 1, TSB_EXR_MAX_SIZE, height);
+    return rc != 0 ? -1 : 0;
+}
+
+static int slice_option(cli_exr_args *a, const char *cmd, const cli_option *opt,
+                        const char *value)
+{
+    switch (opt->id) {
+    case SLICE_PHI_D:
+        return cli_exr_angles(a, cmd, value);
+    case SLICE_SIZE:
+        a->opt.height = 0; /* a repeated --size takes its last value */
+        return parse_size(cmd, opt->name, value, &a->opt.width, &a->opt.height);
+    }
+    a->opt.square_theta_h = 1; /* SLICE_SQUARE */
+    return 0;
+}
+
+int cli_slice(const cli_command *self, int argc, char **argv)
+{
+    static const double burley[] = {90.0};
+    cli_exr_args exr;
+
+    cli_exr_init(&exr, "--phi-d", burley, 1);
+    return cli_exr_main(self, argc, argv, slice_options, slice_option, &exr, 1);
+}

@@ -524,6 +524,30 @@ static void test_lobes_default_size(void **state)
     exr_file_free(&d);
 }
 
+/* The paper path through the writer: the same pixels as the pixel
+ * function (which goes through tsb_eval()), and "paper" in the header. */
+static void test_paper_path_file(void **state)
+{
+    fixture *f = *state;
+    static const double psi[] = { 25.0, 70.0 }, phi[] = { 45.0 };
+    tsb_model m;
+    tsb_exr_options o;
+    exr_file_data d;
+    make_model(&m, TSB_EFFECTS_ALL, TSB_PATH_PAPER);
+    memset(&o, 0, sizeof o);
+    o.width = 24;
+    o.threads = 2;
+    assert_int_equal(tsb_lobes_write(&m, psi, 2, &o, f->out, NULL), TSB_OK);
+    exr_file_read(f->out, &d);
+    check_pixels(&d, &m, psi, 0, 24, 24, 0, EXR_PIXEL_FLOAT);
+    check_attributes(&d, &m, psi, 0, 0);
+    exr_file_free(&d);
+    assert_int_equal(tsb_slices_write(&m, phi, 1, &o, f->out, NULL), TSB_OK);
+    exr_file_read(f->out, &d);
+    check_pixels(&d, &m, phi, 1, 24, 24, 0, EXR_PIXEL_FLOAT);
+    exr_file_free(&d);
+}
+
 /* HALF: the nearest half of each value, one rounding from the double;
  * values beyond the largest half become +inf (a large specular level). */
 static void test_lobes_half_file(void **state)
@@ -907,6 +931,7 @@ int main(void)
         cmocka_unit_test(test_pixel_bad_input),
         F(test_lobes_float_file),
         F(test_lobes_default_size),
+        F(test_paper_path_file),
         F(test_lobes_half_file),
         F(test_slices_file),
         F(test_compressions_lossless),

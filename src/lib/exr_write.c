@@ -10,16 +10,19 @@
  *     an incomplete write deletes the file it was given and still returns
  *     success, so completeness is our bookkeeping, not its status.
  *   - OpenEXR enforces the order of chunks: parts 0..N-1, and within a
- *     part increasing y. All chunks of all parts form one sequence; threads
- *     take them in turn (an OpenMP loop with schedule(dynamic, 1)), each
- *     evaluates the rows of its chunk and compresses them with its own
- *     encode pipeline (yield and write functions NULL, so
- *     exr_encoding_run() only packs and compresses), and the compressed
- *     chunk is handed to exr_write_scanline_chunk() inside an ordered
- *     section. Evaluation and compression run in parallel, writes in
- *     sequence; a chunk's bytes depend on nothing but its pixels, so the
- *     file is the same for every number of threads. Memory is one chunk
- *     per thread, whatever the number of parts.
+ *     part increasing y. All chunks of all parts form one sequence, cut
+ *     into units (runs of about 1 MiB of pixels of one part). Threads take
+ *     units in order; each evaluates the rows of its unit and compresses
+ *     its chunks with its own encode pipeline (yield and write functions
+ *     NULL, so exr_encoding_run() only packs and compresses), straight into
+ *     the place each chunk will have in the file; then whichever thread
+ *     finds the next unit ready hands its chunks to
+ *     exr_write_scanline_chunk() in order and writes the unit with one
+ *     pwrite (see "Scheduling" below). Evaluation and compression run in
+ *     parallel, OpenEXR's bookkeeping in sequence; a chunk's bytes depend
+ *     on nothing but its pixels, so the file is the same for every number
+ *     of threads. Memory is two or three units per thread, whatever the
+ *     number of parts.
  *   - OpenEXR's error handler prints to stderr by default; ours stays
  *     silent. It cannot record OpenEXR's detailed text either: in 3.1.5
  *     the only way from a context to our data, exr_get_user_data(), takes
@@ -99,6 +102,14 @@ static uint16_t to_half(double v)
 /* The job.                                                            */
 /* ------------------------------------------------------------------ */
 
+/* Bytes for the file at offset start, gathered so that they reach it in
+ * one system call (write_at()). */
+typedef struct byte_run {
+    unsigned char *data;
+    size_t len, cap;
+    uint64_t start;
+} byte_run;
+
 typedef struct exr_job {
     const tsb_model *model;
     const tsb_image *images;   /* one per part                           */
@@ -110,13 +121,9 @@ typedef struct exr_job {
     void *progress_user;
     exr_context_t ctxt;
     tsb_safe_file file;
-    struct byte_run *stage;    /* where the writing thread gathers the
+    byte_run *stage;           /* where the writing thread gathers the
                                   bytes of the unit it writes, or NULL   */
-    struct byte_run {          /* bytes for the file at offset start     */
-        unsigned char *data;
-        size_t len, cap;
-        uint64_t start;
-    } pending;                 /* other writes not yet in the file       */
+    byte_run pending;          /* other writes not yet in the file       */
     int lines;                 /* scanlines per chunk                    */
     int chunks;                /* chunks per part                        */
     int cancel;                /* shared: stop (user, or a failure); atomic */
@@ -186,15 +193,12 @@ static void quiet_handler(exr_const_context_t ctxt, exr_result_t code,
 /* OpenEXR writes a chunk as two small writes (its 12-byte header, then
  * the data: 4 KiB for a 256-pixel FLOAT scanline), which as system calls
  * would cost more than computing the pixels. So writes are gathered into
- * runs of consecutive bytes: the chunks of a unit of work into the
- * stage of the thread writing them (written to the file by that thread
- * after its ordered turn, in parallel with the next turn: the bytes have
- * their place in the file, so the order of the pwrites does not matter),
- * everything else (the header, the offset tables) into job->pending, up to
- * PENDING_BYTES at a time. */
+ * runs of consecutive bytes: the chunks of a unit into its stage, where
+ * their data already is (one pwrite per unit), everything else (the
+ * header, the offset tables) into job->pending, up to PENDING_BYTES at a
+ * time. Every byte has its place in the file, so the order of the pwrites
+ * does not matter. */
 #define PENDING_BYTES ((size_t)1 << 20)
-
-typedef struct byte_run byte_run;
 
 /* Takes the bytes if they continue the run (or it is empty) and fit.
  * Bytes that are already in the run's buffer (a chunk placed where it
@@ -206,8 +210,10 @@ static int run_append(byte_run *r, const void *data, size_t size,
     if (!r->data || size > r->cap - r->len) return 0;
     if (r->len == 0) r->start = offset;
     else if (offset != r->start + r->len) return 0;
-    const unsigned char *src = data, *dst = r->data + r->len;
-    int inside = src >= r->data && src < r->data + r->cap;
+    /* Compared as integers: pointers into different objects have no
+     * order in C. */
+    uintptr_t src = (uintptr_t)data, dst = (uintptr_t)(r->data + r->len);
+    int inside = src >= (uintptr_t)r->data && src < (uintptr_t)(r->data + r->cap);
     if (inside && src < dst) return 0;
     if (src != dst) memmove(r->data + r->len, data, size);
     r->len += size;
@@ -273,13 +279,24 @@ static const char slice_param[] =
     "h = (sin theta_h, 0, cos theta_h), w_i = R_y(theta_h) (sin theta_d "
     "cos phi_d, sin theta_d sin phi_d, cos theta_d), w_o = 2 (w_i . h) h - w_i";
 
-/* v as the shortest of %.15g, %.16g, %.17g that reads back as v. */
+/* Text in the file does not depend on the locale of the program that
+ * writes it: printf's decimal comma (LC_NUMERIC) becomes a point. %g
+ * writes no other comma. */
+static void point_decimal(char *text)
+{
+    for (; *text; ++text)
+        if (*text == ',') *text = '.';
+}
+
+/* v as the shortest of %.15g, %.16g, %.17g that reads back as v, with a
+ * decimal point. */
 static void format_number(double v, char *buf, size_t len)
 {
     for (int digits = 15; digits <= 17; ++digits) {
         snprintf(buf, len, "%.*g", digits, v);
-        if (strtod(buf, NULL) == v) return;
+        if (strtod(buf, NULL) == v) break;
     }
+    point_decimal(buf);
 }
 
 /* "R,G,B" of a per-channel parameter, each value the shortest decimal
@@ -340,6 +357,7 @@ static tsb_status set_attributes(exr_job *job, int part)
 static void part_name(const tsb_image *im, char *buf, size_t len)
 {
     snprintf(buf, len, "%s_%g", im->slice ? "phid" : "psi", im->angle_deg);
+    point_decimal(buf);
 }
 
 static tsb_status define_parts(exr_job *job)

@@ -16,8 +16,10 @@
  *         w_i = (-sin psi, 0, cos psi)                     toward the source
  *         w_o = (sin th cos ph, sin th sin ph, cos th)     toward the viewer
  *     so ph = 0 is the forward (specular) side and the mirror direction is
- *     (th, ph) = (psi, 0). Angles given to functions named *_deg are in
- *     DEGREES (the paper's unit; c is per degree); all others are radians.
+ *     (th, ph) = (psi, 0). Angles in parameters and fields named *_deg
+ *     are in DEGREES (the paper's unit; c is per degree), as are the
+ *     angles of tsb_pair_from_angles, tsb_angles_from_vectors and the
+ *     lobe and slice functions; all others are radians.
  *   - The half vector is h = (w_i + w_o)/|w_i + w_o|, alpha = angle(h, z),
  *     psi' = angle(w_i, h) (the facet incidence angle of eq. 7).
  *   - The BRDF rho is absolute, in 1/sr, without any cosine factor:
@@ -258,7 +260,8 @@ typedef struct tsb_material {
 tsb_status tsb_material_check(const tsb_material *m);
 
 /* The name of the first invalid field ("c", "n", "k", "diffuse",
- * "specular", "effects"), or NULL if the material is valid. */
+ * "specular", "effects"), "material" if m is NULL, or NULL if the
+ * material is valid. */
 const char *tsb_material_problem(const tsb_material *m);
 
 /* How a specular level is given. */
@@ -378,9 +381,11 @@ tsb_status tsb_albedo_deg(const tsb_model *model, double psi_deg, int samples,
 /* Progress and cancellation (for long bakes).                          */
 /* ------------------------------------------------------------------ */
 
-/* Called from one thread at a time with the fraction done in [0, 1].
- * Return 0 to go on, nonzero to cancel: the function then stops, removes
- * any file it was writing and returns TSB_ERR_CANCELLED. */
+/* Called with the fraction done in [0, 1], from one thread at a time but
+ * not always the caller's (it may be an OpenMP worker). Return 0 to go on,
+ * nonzero to cancel: the function then stops, removes any file it was
+ * writing and returns TSB_ERR_CANCELLED. Where a function takes a pointer
+ * to options, NULL means all defaults. */
 typedef int (*tsb_progress_fn)(void *user, double fraction);
 
 /* ------------------------------------------------------------------ */
@@ -459,7 +464,9 @@ void tsb_merl_half_diff(double theta_in, double phi_in, double theta_out,
                         double *theta_diff, double *phi_diff);
 
 /* MERL's lookup_brdf_val: the nearest-bin value per channel (stored value
- * times the scale), for standard coordinates in radians. */
+ * times the scale), for standard coordinates in radians. Like MERL's code
+ * it knows no horizon: a direction below it still maps to some bin (the
+ * CLI's lookup prints 0 there, as the model does). */
 void tsb_merl_lookup(const double *table, double theta_in, double phi_in,
                      double theta_out, double phi_out, double rgb[3]);
 

@@ -5,8 +5,8 @@
  * must not leave a truncated table where a renderer will find it, nor
  * destroy the table that was there before. So every output goes to a
  * temporary "<path>.tmp.XXXXXX" in the same directory (rename is atomic only
- * within one file system), is flushed to the disk, and only then renamed
- * over the target. Any failure removes the temporary and leaves the target
+ * within one file system), is written whole and closed, and only then
+ * renamed over the target (no fsync: see tsb_safe_commit). Any failure removes the temporary and leaves the target
  * as it was. */
 #include "internal.h"
 
@@ -139,8 +139,9 @@ tsb_status tsb_safe_open(tsb_safe_file *f, const char *path, tsb_diag *diag)
         release(f);
         return TSB_ERR_IO;
     }
-    /* mkstemp makes the file 0600; give it the mode a plain fopen would
-     * (0644 less the umask), since it becomes the user's output. */
+    /* mkstemp makes the file 0600; it becomes the user's output, so give
+     * it 0644 less the umask (fopen would give 0666 less the umask; we do
+     * not make outputs group- or world-writable whatever the umask). */
     const char *what = "set the mode of";
     if (fchmod(fd, 0644 & ~current_umask()) == 0) {
         what = "open";

@@ -1,7 +1,8 @@
 /* exr_seeds.c - makes the small EXR files of tests/fuzz/corpus/info: one
  * per storage, pixel type and lossless compression that tsb_info_read
  * decodes, a few hundred bytes each, written with OpenEXR's C API.
- *     exr_seeds DIR      writes DIR/<name>.exr for each
+ *     exr_seeds DIR      writes DIR/exr_<name> for each (no .exr: the
+ *                        files are committed, and *.exr is ignored)
  * Built with the fuzz targets (TSB_FUZZ); tests/fuzz/run.sh does not run
  * it: its output is committed, and is to be made again only if this list
  * changes. */
@@ -130,7 +131,7 @@ static int write_seed(const char *dir, const seed *s)
 
     display.min.arr[0] = display.min.arr[1] = 0;
     display.max.arr[0] = display.max.arr[1] = 3;
-    snprintf(path, sizeof path, "%s/%s.exr", dir, s->file);
+    snprintf(path, sizeof path, "%s/exr_%s", dir, s->file);
     TRY(exr_start_write(&c, path, EXR_WRITE_FILE_DIRECTLY, &init));
     for (p = 0; p < s->parts; p++) {
         const seed_part *sp = &s->part[p];

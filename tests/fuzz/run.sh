@@ -49,7 +49,7 @@ for t in "$@"; do
         -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
         -artifact_prefix="$work/found/" "$work/corpus" \
         >"$work/log" 2>&1 || status=$?
-    grep -E '^#[0-9]+ +DONE' "$work/log" | tail -1 || true
+    grep -E '^#[0-9]+[[:space:]]+DONE' "$work/log" | tail -1 || true
     grep -E '^stat::(number_of_executed_units|average_exec_per_sec|peak_rss_mb)' \
         "$work/log" | tr '\n' ' '
     echo

@@ -7,6 +7,7 @@
  * checks of bad input (each before any file exists), I/O failures and
  * cancellation leaving nothing behind. */
 #include "tsb_test.h"
+#include "test_model_copper.h"
 
 #include "exr_read.h"
 #include "tsb_files.h"
@@ -20,24 +21,7 @@
 /* Models and the independent reference.                               */
 /* ------------------------------------------------------------------ */
 
-/* A copper-like material: every channel its own rho_d and s, G and B share
- * (n, k). */
-static void make_model(tsb_model *m, unsigned effects, tsb_path path)
-{
-    tsb_material mat;
-    memset(&mat, 0, sizeof mat);
-    mat.c = 0.05;
-    const double n[3] = { 0.238, 1.007, 1.007 }, k[3] = { 3.626, 2.582, 2.582 };
-    const double rd[3] = { 0.011, 0.022, 0.033 }, s[3] = { 0.9, 0.5, 0.3 };
-    for (int c = 0; c < 3; ++c) {
-        mat.n[c] = n[c];
-        mat.k[c] = k[c];
-        mat.rho_d[c] = rd[c];
-        mat.s[c] = s[c];
-    }
-    mat.effects = effects;
-    assert_int_equal(tsb_model_init(m, &mat, path), TSB_OK);
-}
+/* make_model(): the shared copper-like material (test_model_copper.h). */
 
 static void preset_model(tsb_model *m, const char *name)
 {

@@ -1107,9 +1107,11 @@ static void test_library_names(void **state)
     report_check(&r, LIBRARY_PAGE);
 }
 
-/* A tsb_ or TSB_ name in a page that the header does not declare; one
- * that ends in '_' ("TSB_EFFECT_*") must begin some name. */
-static void stale_names(const char *relative, const api *a, report *r)
+/* A tsb_ or TSB_ name in a page that the header does not declare (nor the
+ * sources read as an environment variable); one that ends in '_'
+ * ("TSB_EFFECT_*") must begin some name. */
+static void stale_names(const char *relative, const api *a, const names *env,
+                        report *r)
 {
     page pg;
     const char *p;
@@ -1126,7 +1128,7 @@ static void stale_names(const char *relative, const api *a, report *r)
         while (c_ident(*p))
             p++;
         len = (size_t)(p - w);
-        known = names_has(&a->all, w, len);
+        known = names_has(&a->all, w, len) || names_has(env, w, len);
         for (i = 0; !known && w[len - 1] == '_' && i < a->all.n; i++)
             known = strncmp(a->all.v[i], w, len) == 0;
         if (!known) {
@@ -1144,10 +1146,15 @@ static void test_no_stale_names(void **state)
     report r = {{NULL, 0, 0}};
     api a;
 
+    names env = {NULL, 0, 0};
+
     (void)state;
     api_load(&a);
-    stale_names(LIBRARY_PAGE, &a, &r);
-    stale_names(PROGRAM_PAGE, &a, &r);
+    scan_getenv("src/cli", &env);
+    scan_getenv("src/lib", &env);
+    stale_names(LIBRARY_PAGE, &a, &env, &r);
+    stale_names(PROGRAM_PAGE, &a, &env, &r);
+    names_free(&env);
     api_free(&a);
     report_check(&r, "man pages");
 }

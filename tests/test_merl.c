@@ -2,6 +2,7 @@
  * against the model's own evaluator, the file bytes, the reader's checks,
  * cancellation, and MERL's lookup (formats/merl-binary.md). */
 #include "tsb_test.h"
+#include "test_model_copper.h"
 
 #include "tsbrdf.h"
 
@@ -18,24 +19,7 @@
 static const double scale[3] = { TSB_MERL_SCALE_R, TSB_MERL_SCALE_G,
                                   TSB_MERL_SCALE_B };
 
-/* A copper-like material: every channel has its own rho_d and s; G and B
- * share (n, k), so the bake's shared-Fresnel path is exercised. */
-static void make_model(tsb_model *m, unsigned effects, tsb_path path)
-{
-    tsb_material mat;
-    memset(&mat, 0, sizeof mat);
-    mat.c = 0.05;
-    const double n[3] = { 0.238, 1.007, 1.007 }, k[3] = { 3.626, 2.582, 2.582 };
-    const double rd[3] = { 0.011, 0.022, 0.033 }, s[3] = { 0.9, 0.5, 0.3 };
-    for (int c = 0; c < 3; ++c) {
-        mat.n[c] = n[c];
-        mat.k[c] = k[c];
-        mat.rho_d[c] = rd[c];
-        mat.s[c] = s[c];
-    }
-    mat.effects = effects;
-    assert_int_equal(tsb_model_init(m, &mat, path), TSB_OK);
-}
+/* make_model(): the shared copper-like material (test_model_copper.h). */
 
 static double *new_table(void)
 {

@@ -1,6 +1,8 @@
 /* args.c - the command-line scanner (rules in args.h). */
 #include "args.h"
 
+#include "progress.h"
+
 #include <stdlib.h>
 #include <string.h>
 
@@ -76,6 +78,8 @@ cli_arg_kind cli_args_next(cli_args *a, const cli_option **opt,
         eq = word[1] == '-' ? strchr(word, '=') : NULL;
         len = eq ? (size_t)(eq - word) : strlen(word);
         o = cli_option_find(a->options, word, len);
+        if (!o)
+            o = cli_option_find(cli_report_options, word, len);
         if (!o && a->material) {
             o = cli_option_find(cli_material_options, word, len);
             material = o != NULL;
@@ -99,6 +103,11 @@ cli_arg_kind cli_args_next(cli_args *a, const cli_option **opt,
                           o->arg);
                 return CLI_ARG_ERROR;
             }
+        }
+        if (o->id == CLI_OPT_QUIET || o->id == CLI_OPT_VERBOSE ||
+            o->id == CLI_OPT_PROGRESS) {
+            cli_report_take(o->id); /* for the whole run (progress.h) */
+            continue;
         }
         if (!material) {
             *opt = o;

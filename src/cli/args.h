@@ -10,7 +10,9 @@
  *   Options may come before, between or after the arguments; the scanner
  *   keeps the arguments in order, up to the number the command takes.
  * The material options are handled here for the commands that take them,
- * so that every command reads them with the same code (options.c). */
+ * so that every command reads them with the same code (options.c); so are
+ * -q and -v for every command, and --progress for those whose table lists
+ * it (progress.h), which are never returned either. */
 #ifndef TSB_CLI_ARGS_H
 #define TSB_CLI_ARGS_H
 
@@ -46,8 +48,8 @@ void cli_args_init(cli_args *a, const cli_command *cmd, int argc, char **argv,
                    int max_words);
 
 /* The next option. For CLI_ARG_OPTION, *value is its value (NULL for a
- * flag). Material options and arguments are consumed here and never
- * returned; an argument past max_words is a usage error. */
+ * flag). Material options, -q, -v, --progress and arguments are consumed
+ * here and never returned; an argument past max_words is a usage error. */
 cli_arg_kind cli_args_next(cli_args *a, const cli_option **opt,
                            const char **value);
 

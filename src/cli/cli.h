@@ -6,6 +6,7 @@
 
 #include <tsbrdf.h>
 
+#include <stdarg.h>
 #include <stdio.h>
 
 /* Exit status of the program (documented in every --help). */
@@ -32,6 +33,8 @@ typedef struct cli_help {
     const cli_option *options;  /* its own options, ended by {NULL}     */
     int material;               /* 1: takes the MATERIAL OPTIONS        */
     const char *exit_status;    /* what 0, 1 and 2 mean for it          */
+    const char *verbose;        /* what -v prints, for its row of the
+                                   help; NULL: nothing                  */
 } cli_help;
 
 typedef struct cli_command cli_command;
@@ -70,6 +73,13 @@ void cli_help_print(const cli_command *cmd, FILE *out);
 /* "tsbrdf: CMD: message" on stderr (just "tsbrdf: message" when cmd is
  * NULL). Every diagnostic of the program goes through here (diag.c). */
 void cli_error(const char *cmd, const char *fmt, ...) CLI_PRINTF(2, 3);
+
+/* cli_error() for a va_list (cli_detail() prints through it too). */
+void cli_verror(const char *cmd, const char *fmt, va_list ap);
+
+/* fn runs before each diagnostic is printed (NULL: nothing): the progress
+ * bar takes its line off the terminal, so a message starts a line. */
+void cli_diag_before(void (*fn)(void));
 
 /* The hint that follows a usage error ("tsbrdf: try 'tsbrdf CMD
  * --help'"); returns CLI_USAGE so callers can write return cli_hint(..). */

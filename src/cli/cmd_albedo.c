@@ -44,7 +44,8 @@ const cli_help cli_albedo_help = {
     "  0  the table was printed\n"
     "  1  standard output not writable\n"
     "  2  a usage error: an unknown or bad option, an angle outside [0, 90),\n"
-    "     an argument"};
+    "     an argument",
+    CLI_VERBOSE_MATERIAL("albedo")};
 
 #define MAX_PSI 1024
 
@@ -79,6 +80,7 @@ int cli_albedo(const cli_command *self, int argc, char **argv)
     if (kind != CLI_ARG_END) return kind == CLI_ARG_HELP ? CLI_OK : CLI_USAGE;
     if ((rc = cli_material_build(&mat, cmd, TSB_PATH_VECTOR, &model)) != CLI_OK)
         return rc;
+    cli_material_detail(&mat, cmd, &model);
 
     printf("# psi_deg albedo_R albedo_G albedo_B error_R error_G error_B (samples %d)\n", samples);
     for (int i = 0; i < npsi; ++i) {

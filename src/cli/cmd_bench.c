@@ -18,6 +18,7 @@
 #include "args.h"
 #include "numbers.h"
 #include "options.h"
+#include "progress.h"
 #include "signals.h"
 #include "svg.h"
 
@@ -83,12 +84,13 @@ static const cli_option bench_options[] = {
     {"--supersample-list", NULL, "LIST", BENCH_SUPERSAMPLE,
      "supersampling levels N of the merl-* rows, each 1\n"
      "to 16; 1 is the bin centre (default 1,2,3,4)"},
+    CLI_PROGRESS_OPTION,
     {NULL, NULL, NULL, 0, NULL}};
 
 const cli_help cli_bench_help = {
     "[MATERIAL OPTIONS] [--csv] [--plot FILE.svg] [--quick]\n"
     "                    [--repeat N] [--threads-list LIST]\n"
-    "                    [--supersample-list LIST]",
+    "                    [--supersample-list LIST] [--progress]",
     "Measures, in one run on this machine, what each accuracy setting costs\n"
     "and how accurate it is, for the material (default " TSB_DEFAULT_PRESET
     "), and\n"
@@ -133,12 +135,18 @@ const cli_help cli_bench_help = {
     "on two cores (the albedo reference alone about 20 s); SIGINT or\n"
     "SIGTERM stop it at the next check (an albedo call is not\n"
     "interrupted) and remove the temporary directory, made with mkdtemp\n"
-    "under $TMPDIR (else /tmp).",
+    "under $TMPDIR (else /tmp). The progress bar (standard error a\n"
+    "terminal, or --progress) counts the rows; within a bake or a lobes\n"
+    "write it follows the library, elsewhere it moves when a row is done\n"
+    "(the albedo reference is one long step).",
     bench_options, 1,
     "  0  the table was printed (and the plot written)\n"
     "  1  memory, the temporary directory, a write or the plot failed, or\n"
     "     it was interrupted by SIGINT or SIGTERM\n"
-    "  2  a usage error: an unknown or bad option, an argument"};
+    "  2  a usage error: an unknown or bad option, an argument",
+    CLI_VERBOSE_MATERIAL("bench") ";\n"
+    "then the temporary directory, the sizes and counts\n"
+    "of the run, and at the end its time"};
 
 /* ------------------------------------------------------------------ */
 /* Time, random numbers, errors.                                       */
@@ -251,6 +259,8 @@ typedef struct bench {
     size_t nrows, printed;
     int bins_used;    /* merl-binmean bins with a mean > 0 */
     const char *tmp_base;
+    cli_progress *progress;  /* by rows: rows_done of rows_total        */
+    int rows_done, rows_total;
 } bench;
 
 #define BENCH_MAX_ROWS 512 /* 16 x 16 merl-threads rows and all the others */
@@ -277,9 +287,19 @@ static void set_errors(bench_row *r, const err_acc *e)
     r->rms_err = sqrt(e->sum2 / (double)e->n);
 }
 
+/* n more rows are measured: the progress moves on to the next. */
+static void advance(bench *b, int n)
+{
+    b->rows_done += n;
+    cli_progress_span(b->progress, (double)b->rows_done / b->rows_total,
+                      (double)(b->rows_done + 1) / b->rows_total);
+}
+
 /* Prints the rows measured since the last call, as they come. */
 static void flush_rows(bench *b)
 {
+    if (b->printed < b->nrows)
+        cli_progress_hide(b->progress); /* stdout may be its terminal */
     for (; b->printed < b->nrows; b->printed++) {
         const bench_row *r = &b->rows[b->printed];
         char sec[32] = "", bytes[32] = "", mx[32] = "", rms[32] = "";
@@ -324,6 +344,7 @@ static void put_row(bench *b, const char *task, const char *setting,
             set_errors(row, e);
     }
     flush_rows(b);
+    advance(b, 1);
 }
 
 /* The exit status of a failed step, "interrupted" if a signal caused it. */
@@ -523,7 +544,8 @@ static int time_bake(bench *b, const tsb_model *m, int threads, int n,
     memset(&bo, 0, sizeof bo);
     bo.threads = threads;
     bo.supersample = n;
-    bo.progress = cli_progress_cancel;
+    bo.progress = cli_progress_report;
+    bo.progress_user = b->progress;
     for (r = 0; r < b->plan->repeat; r++) {
         double t0 = now();
         tsb_status st = tsb_merl_bake(m, &bo, table);
@@ -544,7 +566,7 @@ static int write_table(bench *b, const double *table, double *seconds,
     double t0 = now();
 
     diag.message[0] = '\0';
-    st = tsb_merl_write(b->merl_path, table, cli_progress_cancel, NULL,
+    st = tsb_merl_write(b->merl_path, table, cli_progress_report, b->progress,
                         &diag);
     *seconds = now() - t0;
     if (st != TSB_OK)
@@ -668,7 +690,8 @@ static int task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
         tsb_bake_options bo;
         tsb_status st;
         memset(&bo, 0, sizeof bo);
-        bo.progress = cli_progress_cancel;
+        bo.progress = cli_progress_report;
+        bo.progress_user = b->progress;
         if ((st = tsb_merl_bake(&b->model, &bo, table)) != TSB_OK) {
             rc = failed(b, "bake", st, NULL);
             goto done;
@@ -702,6 +725,7 @@ static int task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
         mean[s].task = "merl-binmean";
         set_errors(&look[s], &el);
         set_errors(&mean[s], &eb);
+        advance(b, 2); /* its merl-lookup and merl-binmean rows */
     }
     for (s = 0; s < p->nsupersample; s++)
         if (b->nrows < BENCH_MAX_ROWS)
@@ -865,7 +889,8 @@ static int lobes_measure(bench *b, const tsb_model *m, int size,
     eo.width = size;
     eo.pixel = pixel;
     eo.compression = compression;
-    eo.progress = cli_progress_cancel;
+    eo.progress = cli_progress_report;
+    eo.progress_user = b->progress;
     for (r = 0; r < b->plan->repeat; r++) {
         tsb_diag diag;
         tsb_status st;
@@ -1319,6 +1344,42 @@ static void plan_defaults(bench_plan *p, int threads_given, int ss_given,
     p->albedo_ref = p->quick ? 1024 : TSB_ALBEDO_MAX_SAMPLES;
 }
 
+/* The rows the run prints, as the tasks below make them (the progress
+ * counts them). */
+static int count_rows(const bench_plan *p)
+{
+    int n = 2 + 2, k;                    /* G, rho: paper and vector     */
+
+    n += 2 * p->nsupersample + 1;        /* merl-lookup, -binmean, -write */
+    n += p->nthreads * p->nsupersample;  /* merl-threads                 */
+    n += p->nlobe_sizes + 2 + 3;         /* lobes-size, -pixel, -compr.  */
+    for (k = 16; k <= p->albedo_max; k *= 2)
+        n++;                             /* albedo                       */
+    return n + 4 + 4;                    /* effects-merl, effects-lobes  */
+}
+
+/* -v: what this run will measure. */
+static void describe_plan(const bench *b)
+{
+    const bench_plan *p = b->plan;
+    char sizes[64] = "";
+    size_t used = 0;
+    int i;
+
+    if (!cli_verbose())
+        return;
+    for (i = 0; i < p->nlobe_sizes; i++)
+        used += (size_t)snprintf(sizes + used, sizeof sizes - used, "%s%d",
+                                 i ? "," : "", p->lobe_sizes[i]);
+    cli_detail(b->cmd, "temporary directory %s", b->dir);
+    cli_detail(b->cmd, "%ld pairs (the first %ld for merl-lookup), %d bins, "
+                       "lobes at N = %s and %d, %ld points per psi, albedo "
+                       "16 to %d vs %d, %d run%s per timing, %d rows",
+               p->eval_pairs, p->merl_pairs, p->merl_bins, sizes,
+               p->lobe_size, p->lobe_points, p->albedo_max, p->albedo_ref,
+               p->repeat, p->repeat == 1 ? "" : "s", b->rows_total);
+}
+
 static int run(bench *b, const char *material)
 {
     const bench_plan *p = b->plan;
@@ -1353,6 +1414,7 @@ static int run(bench *b, const char *material)
         (rc = task_effects_merl(b)) != CLI_OK ||
         (rc = task_effects_lobes(b)) != CLI_OK)
         goto done;
+    cli_progress_end(b->progress, 1); /* before the references, on stdout */
     if (!p->csv)
         put_references(b);
     if (p->plot)
@@ -1375,6 +1437,7 @@ int cli_bench(const cli_command *self, int argc, char **argv)
     cli_material_args mat;
     cli_arg_kind kind;
     cli_args args;
+    cli_progress progress;
     bench_plan plan;
     bench b;
     char material[96];
@@ -1428,6 +1491,8 @@ int cli_bench(const cli_command *self, int argc, char **argv)
         (rc = cli_material_build(&mat, cmd, TSB_PATH_PAPER, &b.paper)) !=
             CLI_OK)
         return rc;
+    cli_material_detail(&mat, cmd, &b.model);
+    cli_detail(cmd, "path paper too, for the G and rho rows");
     snprintf(material, sizeof material, "%s%s",
              mat.preset ? mat.preset : TSB_DEFAULT_PRESET,
              mat.has_c || mat.has_n || mat.has_k || mat.has_diffuse ||
@@ -1448,10 +1513,18 @@ int cli_bench(const cli_command *self, int argc, char **argv)
         free(b.rows);
         return failed(&b, "bench", TSB_ERR_NOMEM, NULL);
     }
+    b.rows_total = count_rows(&plan);
+    b.progress = &progress;
+    cli_progress_begin(&progress, cmd);
     rc = make_dir(&b);
-    if (rc == CLI_OK)
+    if (rc == CLI_OK) {
+        describe_plan(&b);
         rc = run(&b, material);
+    }
+    cli_progress_end(&progress, rc == CLI_OK); /* if run() did not */
     rc2 = remove_dir(&b);
+    if (rc == CLI_OK && rc2 == CLI_OK)
+        cli_detail(cmd, "done in %.1f s", cli_progress_elapsed(&progress));
     if (rc == CLI_OK)
         rc = rc2;
     free(b.merl_path);

@@ -36,7 +36,8 @@ const cli_help cli_eval_help = {
     "     with every term off; standard output not writable\n"
     "  2  a usage error: an unknown or bad option, a bad angle on the "
     "command\n"
-    "     line, or a number of angles other than 0 or 3"};
+    "     line, or a number of angles other than 0 or 3",
+    CLI_VERBOSE_MATERIAL("eval")};
 
 typedef struct eval_ctx {
     const char *cmd;
@@ -100,6 +101,7 @@ int cli_eval(const cli_command *self, int argc, char **argv)
     rc = cli_material_build(&mat, cmd, (tsb_path)path, &e.model);
     if (rc != CLI_OK)
         return rc;
+    cli_material_detail(&mat, cmd, &e.model);
     if (args.nwords == 0)
         return cli_triples_stdin(cmd, eval_one, &e);
     {

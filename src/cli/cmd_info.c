@@ -30,7 +30,8 @@ const cli_help cli_info_help = {
     "  0  the file was described\n"
     "  1  FILE is missing or unreadable, truncated or damaged, or neither a\n"
     "     MERL table nor an OpenEXR file; standard output not writable\n"
-    "  2  a usage error: no FILE, more than one, or an unknown option"};
+    "  2  a usage error: no FILE, more than one, or an unknown option",
+    NULL};
 
 /* 71303168 -> "71,303,168". */
 static const char *grouped(long long v, char *buf, size_t len)

@@ -6,6 +6,7 @@
 
 #include "exr_cmd.h"
 #include "numbers.h"
+#include "options.h"
 
 #include <tsbrdf.h>
 
@@ -23,7 +24,8 @@ static const cli_option lobes_options[] = {
 
 const cli_help cli_lobes_help = {
     "[MATERIAL OPTIONS] -o FILE.exr [--psi LIST] [--size N]\n"
-    "                   [--half] [--compression NAME] [--threads N]",
+    "                   [--half] [--compression NAME] [--threads N]\n"
+    "                   [--progress]",
     "Writes the BRDF lobe of the material at each incidence angle psi as a\n"
     "multi-part EXR file, one part per psi named psi_<psi> (psi printed with\n"
     "%g: psi_45, psi_47.5). Each part is N x N pixels over the half-vector\n"
@@ -36,7 +38,7 @@ const cli_help cli_lobes_help = {
     "horizon, else 0 with R = G = B = 0. Header attributes tsbrdf:* record\n"
     "the model, its parameters with their units, the effects, the mapping,\n"
     "psi and the version.\n\n" CLI_EXR_FILE_HELP,
-    lobes_options, 1, CLI_EXR_EXIT_STATUS};
+    lobes_options, 1, CLI_EXR_EXIT_STATUS, CLI_EXR_VERBOSE("lobes")};
 
 static int lobes_option(cli_exr_args *a, const char *cmd, const cli_option *opt,
                         const char *value)

@@ -32,7 +32,8 @@ const cli_help cli_lookup_help = {
     "table;\n"
     "     a malformed line on standard input; standard output not writable\n"
     "  2  a usage error: an unknown option, no FILE, a bad angle on the\n"
-    "     command line, or a number of angles other than 0 or 3"};
+    "     command line, or a number of angles other than 0 or 3",
+    NULL};
 
 typedef struct lookup_ctx {
     const double *table;

@@ -22,7 +22,8 @@ const cli_help cli_materials_help = {
     materials_options, 0,
     "  0  the list was printed\n"
     "  1  standard output not writable\n"
-    "  2  a usage error: any option or argument"};
+    "  2  a usage error: any option but -h, -q, -v, or an argument",
+    NULL};
 
 static void print_rgb(const char *label, const double v[TSB_CHANNELS],
                       const char *unit)

@@ -115,7 +115,8 @@ const cli_help cli_plot_help = {
     "     finite value at all (ratio with the reference rho(psi; psi, 0) = 0)\n"
     "  2  a usage error: an unknown or bad option or value, -o or --figure\n"
     "     missing, an angle out of range or given twice, more than "
-    TSB_XSTR(MAX_CURVES) " curves"};
+    TSB_XSTR(MAX_CURVES) " curves",
+    CLI_VERBOSE_MATERIAL("plot")};
 
 /* What the command was asked for. */
 typedef struct plot_job {
@@ -432,6 +433,7 @@ int cli_plot(const cli_command *self, int argc, char **argv)
                             &job.model);
     if (rc != CLI_OK)
         return rc;
+    cli_material_detail(&mat, cmd, &job.model);
 
     plot = make_plot(&job, &mat, ymax, &rc);
     if (!plot)

@@ -5,6 +5,7 @@
 
 #include "exr_cmd.h"
 #include "numbers.h"
+#include "options.h"
 
 #include <tsbrdf.h>
 
@@ -30,7 +31,7 @@ static const cli_option slice_options[] = {
 const cli_help cli_slice_help = {
     "[MATERIAL OPTIONS] -o FILE.exr [--phi-d LIST] [--size W[xH]]\n"
     "                   [--square-theta-h] [--half] [--compression NAME]\n"
-    "                   [--threads N]",
+    "                   [--threads N] [--progress]",
     "Writes Burley's image slices of the material, as Disney BRDF Explorer\n"
     "shows them, as a multi-part EXR file, one part per phi_d named\n"
     "phid_<phi_d> (printed with %g: phid_90). Each part is W x H pixels:\n"
@@ -43,7 +44,7 @@ const cli_help cli_slice_help = {
     "above the horizon, else 0 with R = G = B = 0. Header attributes tsbrdf:*\n"
     "record the model, its parameters with their units, the effects, the\n"
     "mapping, phi_d and the version.\n\n" CLI_EXR_FILE_HELP,
-    slice_options, 1, CLI_EXR_EXIT_STATUS};
+    slice_options, 1, CLI_EXR_EXIT_STATUS, CLI_EXR_VERBOSE("slice")};
 
 /* "W" or "WxH". */
 static int parse_size(const char *cmd, const char *what, const char *text,

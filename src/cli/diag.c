@@ -5,8 +5,17 @@
 
 #include <stdarg.h>
 
-static void verror(const char *cmd, const char *fmt, va_list ap)
+static void (*before_message)(void) = NULL;
+
+void cli_diag_before(void (*fn)(void))
 {
+    before_message = fn;
+}
+
+void cli_verror(const char *cmd, const char *fmt, va_list ap)
+{
+    if (before_message)
+        before_message();
     /* Whatever the command already printed reaches the reader first, so a
      * message about line 3 of the input follows the output of lines 1-2. */
     fflush(stdout);
@@ -22,12 +31,14 @@ void cli_error(const char *cmd, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    verror(cmd, fmt, ap);
+    cli_verror(cmd, fmt, ap);
     va_end(ap);
 }
 
 int cli_hint(const char *cmd)
 {
+    if (before_message)
+        before_message();
     if (cmd)
         fprintf(stderr, "tsbrdf: try 'tsbrdf %s --help'\n", cmd);
     else
@@ -39,7 +50,7 @@ int cli_usage(const char *cmd, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    verror(cmd, fmt, ap);
+    cli_verror(cmd, fmt, ap);
     va_end(ap);
     return cli_hint(cmd);
 }

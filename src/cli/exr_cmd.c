@@ -5,6 +5,7 @@
 #include "args.h"
 #include "numbers.h"
 #include "options.h"
+#include "progress.h"
 #include "signals.h"
 
 #include <errno.h>
@@ -19,14 +20,15 @@ void cli_exr_init(cli_exr_args *a, const char *angle_option,
     a->count = count;
 }
 
+/* In the order of tsb_exr_compression. */
+static const char *const compressions[] = {"none", "rle", "zips", "zip",
+                                           "piz", NULL};
+
 /* Takes one of the common options (1: taken, -1: bad value, message
  * printed; 0: not one of them). */
 static int take_common(cli_exr_args *a, const char *cmd, const cli_option *opt,
                        const char *value)
 {
-    /* In the order of tsb_exr_compression. */
-    static const char *const compressions[] = {"none", "rle", "zips", "zip",
-                                               "piz", NULL};
     int index;
 
     switch (opt->id) {
@@ -56,10 +58,44 @@ int cli_exr_angles(cli_exr_args *a, const char *cmd, const char *value)
                            TSB_EXR_MAX_PARTS, &a->count);
 }
 
+/* -v: what the file will hold. */
+static void describe(const cli_exr_args *a, const char *cmd, int slice)
+{
+    static const char *const pixels[] = {"float", "half"};
+    char list[256] = "";
+    size_t used = 0;
+    int i, w = a->opt.width ? a->opt.width : TSB_EXR_DEFAULT_SIZE;
+    int h = slice ? (a->opt.height ? a->opt.height : w) : w;
+
+    if (!cli_verbose())
+        return;
+    /* The angles as the part names spell them (%g); a long list ends in
+     * "..." rather than fill the screen. */
+    for (i = 0; i < a->count && used < sizeof list - 16; i++) {
+        int n = snprintf(list + used, sizeof list - used, "%s%g",
+                         i ? "," : "", a->angles[i]);
+        if (n < 0)
+            break;
+        used += (size_t)n;
+    }
+    if (i < a->count && used < sizeof list - 4)
+        strcpy(list + used, ",...");
+    cli_detail(cmd, "output %s: %d part%s (%s %s), %d x %d pixels each, "
+                    "%s, compression %s%s",
+               a->output, a->count, a->count == 1 ? "" : "s",
+               slice ? "phi_d" : "psi", list, w, h,
+               pixels[a->opt.pixel == TSB_EXR_HALF],
+               compressions[a->opt.compression],
+               slice && a->opt.square_theta_h ? ", MERL spacing of theta_h"
+                                              : "");
+    cli_detail_threads(cmd, a->opt.threads);
+}
+
 /* Checks -o, installs the signal handlers and writes the file. */
 static int write_file(cli_exr_args *a, const char *cmd, const tsb_model *model,
                       int slice)
 {
+    cli_progress progress;
     tsb_diag diag;
     tsb_status st;
 
@@ -71,17 +107,22 @@ static int write_file(cli_exr_args *a, const char *cmd, const tsb_model *model,
         cli_error(cmd, "cannot install signal handlers: %s", strerror(errno));
         return CLI_FAIL;
     }
-    a->opt.progress = cli_progress_cancel;
-    a->opt.progress_user = NULL;
+    describe(a, cmd, slice);
+    cli_progress_begin(&progress, cmd);
+    a->opt.progress = cli_progress_report;
+    a->opt.progress_user = &progress;
     diag.message[0] = '\0';
     st = slice ? tsb_slices_write(model, a->angles, a->count, &a->opt,
                                   a->output, &diag)
                : tsb_lobes_write(model, a->angles, a->count, &a->opt,
                                  a->output, &diag);
+    cli_progress_end(&progress, st == TSB_OK);
     /* A signal after the last progress call finds the file complete and
      * renamed: then the run has succeeded and the file stays. */
-    if (st == TSB_OK)
+    if (st == TSB_OK) {
+        cli_detail_written(cmd, a->output, cli_progress_elapsed(&progress));
         return CLI_OK;
+    }
     if (st == TSB_ERR_CANCELLED || cli_interrupted()) {
         cli_error(cmd, "interrupted");
         return CLI_FAIL;
@@ -119,5 +160,6 @@ int cli_exr_main(const cli_command *self, int argc, char **argv,
     rc = cli_material_build(&mat, cmd, TSB_PATH_VECTOR, &model);
     if (rc != CLI_OK)
         return rc;
+    cli_material_detail(&mat, cmd, &model);
     return write_file(a, cmd, &model, slice);
 }

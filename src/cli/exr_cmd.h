@@ -5,6 +5,7 @@
 #define TSB_CLI_EXR_CMD_H
 
 #include "cli.h"
+#include "progress.h"
 
 #include <tsbrdf.h>
 
@@ -16,7 +17,8 @@ enum {
     EXR_THREADS
 };
 
-/* The rows of the common options, for a command's option table. */
+/* The rows of the common options, for a command's option table (with
+ * --progress). */
 #define CLI_EXR_OPTIONS                                                      \
     {"-o", "--output", "FILE.exr", EXR_OUTPUT,                               \
      "write the EXR file FILE.exr (required); it is\n"                       \
@@ -30,15 +32,25 @@ enum {
     {"--threads", NULL, "N", EXR_THREADS,                                    \
      "use N threads, 1 <= N <= 1024 (default: OpenMP's,\n"                   \
      "OMP_NUM_THREADS or one per core); the file is the\n"                   \
-     "same byte for byte whatever N"}
+     "same byte for byte whatever N"},                                       \
+    CLI_PROGRESS_OPTION
 
 /* The paragraph of both helps about the file and signals. */
 #define CLI_EXR_FILE_HELP                                                    \
     "The file is written to a temporary beside FILE.exr and renamed over\n"  \
     "it at the end: on any failure, or on SIGINT or SIGTERM, no partial\n"   \
     "file and no temporary is left, and a FILE.exr that existed is\n"        \
-    "unchanged. The layout is formats/exr-lobes.md. Nothing is printed on\n" \
-    "success."
+    "unchanged. The layout is formats/exr-lobes.md. On success nothing is\n"\
+    "printed but the progress bar, on standard error when it is a terminal\n"\
+    "(or with --progress) and the run takes longer than a moment, and what\n"\
+    "-v adds."
+
+/* The -v row of both helps. */
+#define CLI_EXR_VERBOSE(cmd)                                                 \
+    CLI_VERBOSE_MATERIAL(cmd) ";\n"                                          \
+    "then FILE.exr, its parts, their size, the pixel\n"                      \
+    "type, compression and threads; at the end the time\n"                  \
+    "and the bytes written"
 
 #define CLI_EXR_EXIT_STATUS                                                  \
     "  0  FILE.exr holds the complete file\n"                                \

@@ -3,6 +3,7 @@
 #include "cli.h"
 
 #include "options.h"
+#include "progress.h"
 
 #include <string.h>
 
@@ -43,11 +44,21 @@ void cli_help_print(const cli_command *cmd, FILE *out)
         {"-h", "--help", NULL, 0, "print this help and exit"},
         {NULL, NULL, NULL, 0, NULL}};
     int has_values = h->material || (h->options && h->options->name);
+    const cli_option *o;
 
     fprintf(out, "usage: tsbrdf %s%s%s\n\n%s\n\n", cmd->name,
             h->usage[0] ? " " : "", h->usage, h->about);
     fputs("Options:\n", out);
     print_options(out, h->options);
+    /* -q and -v, which every command takes; -v says what it adds here. */
+    for (o = cli_report_options; o->name; o++) {
+        cli_option row = *o;
+        if (o->id == CLI_OPT_VERBOSE)
+            row.help = h->verbose ? h->verbose
+                                  : "accepted, as by every command; this "
+                                    "one has\nno details to add";
+        print_option(out, &row);
+    }
     print_options(out, help_option);
     if (h->material) {
         fputs("\nMaterial options (values per channel take one number for "

@@ -2,6 +2,7 @@
 #include "options.h"
 
 #include "numbers.h"
+#include "progress.h"
 
 #include <string.h>
 
@@ -143,6 +144,37 @@ int cli_material_take(cli_material_args *m, const char *cmd,
 static void copy3(double to[TSB_CHANNELS], const double from[TSB_CHANNELS])
 {
     memcpy(to, from, sizeof(double) * TSB_CHANNELS);
+}
+
+void cli_material_detail(const cli_material_args *a, const char *cmd,
+                         const tsb_model *model)
+{
+    const tsb_material *m = &model->mat;
+    const char *name = a->preset ? a->preset : TSB_DEFAULT_PRESET;
+    char changed[96] = "", effects[64];
+
+    if (!cli_verbose())
+        return;
+    snprintf(changed, sizeof changed, "%s%s%s%s%s%s%s",
+             a->has_c ? " --c" : "", a->has_n ? " --n" : "",
+             a->has_k ? " --k" : "", a->has_diffuse ? " --diffuse" : "",
+             a->has_effects ? " --effects" : "",
+             a->spec_option ? " " : "",
+             a->spec_option ? a->spec_option : "");
+    tsb_effects_format(m->effects, effects, sizeof effects);
+    cli_detail(cmd, "material %s%s%s", name,
+               changed[0] ? ", changed by" : " (the preset as it is)",
+               changed);
+    cli_detail(cmd, "c = %.10g per degree", m->c);
+    cli_detail(cmd, "n = %.10g, %.10g, %.10g", m->n[0], m->n[1], m->n[2]);
+    cli_detail(cmd, "k = %.10g, %.10g, %.10g", m->k[0], m->k[1], m->k[2]);
+    cli_detail(cmd, "rho_d = %.10g, %.10g, %.10g 1/sr", m->rho_d[0],
+               m->rho_d[1], m->rho_d[2]);
+    cli_detail(cmd, "s = %.10g, %.10g, %.10g 1/sr", m->s[0], m->s[1],
+               m->s[2]);
+    cli_detail(cmd, "effects %s", effects);
+    cli_detail(cmd, "path %s",
+               model->path == TSB_PATH_PAPER ? "paper" : "vector");
 }
 
 int cli_material_build(const cli_material_args *a, const char *cmd,

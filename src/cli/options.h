@@ -32,6 +32,13 @@ void cli_material_init(cli_material_args *m);
 int cli_material_take(cli_material_args *m, const char *cmd,
                       const cli_option *opt, const char *value);
 
+/* The start of the -v row of a command's help (cli_help.verbose) that
+ * takes the material options: what cli_material_detail() prints. */
+#define CLI_VERBOSE_MATERIAL(cmd)                                            \
+    "print on standard error, each line 'tsbrdf: " cmd ":\n"                 \
+    "...', the resolved material: preset, the options\n"                   \
+    "that changed it, c, n, k, rho_d, s, effects, path"
+
 /* The model: the preset (or the default), then --c, --n, --k, --diffuse,
  * --effects, then the specular level (the user's --g/--specular/--ks, else
  * the preset's own form and value) resolved last so that g sees the final
@@ -39,5 +46,11 @@ int cli_material_take(cli_material_args *m, const char *cmd,
  * which parameter the library found out of range. */
 int cli_material_build(const cli_material_args *m, const char *cmd,
                        tsb_path path, tsb_model *model);
+
+/* With -v: the model that cli_material_build() made of m, one line each:
+ * the preset and the options that changed it, c, n, k, rho_d, s, the
+ * effects and the path (what CLI_VERBOSE_MATERIAL announces). */
+void cli_material_detail(const cli_material_args *m, const char *cmd,
+                         const tsb_model *model);
 
 #endif

@@ -36,28 +36,16 @@
 /* Fixtures: a fresh directory per test; one baked table per group.    */
 /* ------------------------------------------------------------------ */
 
-typedef struct fixture {
-    char dir[512];
-    char out[600]; /* dir/out.binary: where failing bakes point */
-} fixture;
+typedef tsb_dir_fixture fixture;
 
 static int setup(void **state)
 {
-    fixture *f = calloc(1, sizeof *f);
-    if (!f)
-        return -1;
-    make_temp_dir(f->dir, sizeof f->dir, "test-cli");
-    snprintf(f->out, sizeof f->out, "%s/out.binary", f->dir);
-    *state = f;
-    return 0;
+    return tsb_dir_fixture_setup(state, "test-cli", "out.binary");
 }
 
 static int teardown(void **state)
 {
-    fixture *f = *state;
-    remove_tree(f->dir);
-    free(f);
-    return 0;
+    return tsb_dir_fixture_teardown(state);
 }
 
 /* The table every lookup test reads: the default material, baked once. */

@@ -12,27 +12,16 @@
 
 #include <time.h>
 
-typedef struct fixture {
-    char dir[512];
-    char out[600]; /* dir/out.exr */
-} fixture;
+typedef tsb_dir_fixture fixture;
 
 static int setup(void **state)
 {
-    fixture *f = calloc(1, sizeof *f);
-    if (!f) return -1;
-    make_temp_dir(f->dir, sizeof f->dir, "test-cli-exr");
-    snprintf(f->out, sizeof f->out, "%s/out.exr", f->dir);
-    *state = f;
-    return 0;
+    return tsb_dir_fixture_setup(state, "test-cli-exr", "out.exr");
 }
 
 static int teardown(void **state)
 {
-    fixture *f = *state;
-    remove_tree(f->dir);
-    free(f);
-    return 0;
+    return tsb_dir_fixture_teardown(state);
 }
 
 /* A run of CMD -o DIR/out.exr ARGS... that must fail with status and a

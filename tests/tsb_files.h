@@ -106,4 +106,31 @@ static inline void remove_tree(const char *path)
     rmdir(path);
 }
 
+/* The fixture of the CLI tests: a fresh directory per test and the path of
+ * an output file in it. */
+typedef struct tsb_dir_fixture {
+    char dir[512];
+    char out[600]; /* dir/OUT: where the command under test writes */
+} tsb_dir_fixture;
+
+static inline int tsb_dir_fixture_setup(void **state, const char *name,
+                                        const char *out)
+{
+    tsb_dir_fixture *f = calloc(1, sizeof *f);
+    if (!f)
+        return -1;
+    make_temp_dir(f->dir, sizeof f->dir, name);
+    snprintf(f->out, sizeof f->out, "%s/%s", f->dir, out);
+    *state = f;
+    return 0;
+}
+
+static inline int tsb_dir_fixture_teardown(void **state)
+{
+    tsb_dir_fixture *f = *state;
+    remove_tree(f->dir);
+    free(f);
+    return 0;
+}
+
 #endif

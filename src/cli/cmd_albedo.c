@@ -20,7 +20,7 @@ enum { ALBEDO_PSI = 1, ALBEDO_SAMPLES };
 static const cli_option albedo_options[] = {
     {"--psi", NULL, "LIST", ALBEDO_PSI,
      "incidence angles in degrees, each in [0, 90), comma-\n"
-     "separated (default 0,15,30,45,60,75,85)"},
+     "separated, at most 1024 (default 0,15,30,45,60,75,85)"},
     {"--samples", NULL, "N", ALBEDO_SAMPLES,
      "Gauss-Legendre points per axis of the facet-normal\n"
      "integral, 16 <= N <= " TSB_XSTR(TSB_ALBEDO_MAX_SAMPLES)

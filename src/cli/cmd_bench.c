@@ -80,10 +80,11 @@ static const cli_option bench_options[] = {
      "is printed (default 3)"},
     {"--threads-list", NULL, "LIST", BENCH_THREADS,
      "thread counts of the merl-threads rows, comma-\n"
-     "separated, each 1 to 1024 (default 1,2)"},
+     "separated, each 1 to 1024, at most 16 (default 1,2)"},
     {"--supersample-list", NULL, "LIST", BENCH_SUPERSAMPLE,
      "supersampling levels N of the merl-* rows, each 1\n"
-     "to 16; 1 is the bin centre (default 1,2,3,4)"},
+     "to 16, at most 16 of them; 1 is the bin centre\n"
+     "(default 1,2,3,4)"},
     CLI_PROGRESS_OPTION,
     {NULL, NULL, NULL, 0, NULL}};
 

@@ -16,8 +16,8 @@ static const cli_option lobes_options[] = {
     CLI_EXR_OPTIONS,
     {"--psi", NULL, "LIST", LOBES_PSI,
      "incidence angles in degrees, each in [0, 90), no\n"
-     "two alike, one part each in this order (default\n"
-     "10,45,60,75, the paper's Fig. 2 set)"},
+     "two alike, at most 1024, one part each in this\n"
+     "order (default 10,45,60,75, the paper's Fig. 2 set)"},
     {"--size", NULL, "N", LOBES_SIZE,
      "N x N pixels per part, 1 <= N <= 16384 (default 256)"},
     {NULL, NULL, NULL, 0, NULL}};

@@ -18,8 +18,8 @@ static const cli_option slice_options[] = {
     CLI_EXR_OPTIONS,
     {"--phi-d", NULL, "LIST", SLICE_PHI_D,
      "difference azimuths phi_d in degrees, each in\n"
-     "[0, 180], no two alike, one part each in this\n"
-     "order (default 90)"},
+     "[0, 180], no two alike, at most 1024, one part\n"
+     "each in this order (default 90)"},
     {"--size", NULL, "W[xH]", SLICE_SIZE,
      "W x H pixels per part (H = W if not given), each\n"
      "1 to 16384 (default 256)"},

@@ -6,6 +6,7 @@
 #include <tsbrdf.h>
 
 #include <errno.h>
+#include <signal.h>
 #include <string.h>
 
 static const cli_command commands[] = {
@@ -130,6 +131,10 @@ static int dispatch(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    /* Past a file-size limit (ulimit -f) a write should fail with EFBIG,
+     * which the writers clean up after like a full disk; SIGXFSZ's default
+     * would kill us and leave the temporary behind. */
+    signal(SIGXFSZ, SIG_IGN);
     int rc = dispatch(argc, argv);
     const char *name =
         argc > 1 && find_command(argv[1]) ? argv[1] : NULL;

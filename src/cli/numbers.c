@@ -89,8 +89,12 @@ static int split_list(const char *cmd, const char *what, const char *text,
             return -1;
         }
         if (n == max) {
-            cli_error(cmd, "%s: '%s' has more than %d values", what, text,
-                      max);
+            /* quote the list only while it is short: a list of 10^5
+             * values should not come back as a 1 MB message */
+            if (strlen(text) <= 60)
+                cli_error(cmd, "%s: '%s' has more than %d values", what, text, max);
+            else
+                cli_error(cmd, "%s: the list has more than %d values", what, max);
             return -1;
         }
         items[n++] = p;

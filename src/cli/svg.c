@@ -734,9 +734,14 @@ int svg_plot_save(const svg_plot *p, const char *path, char *why,
         why[0] = '\0';
     /* Renaming over a directory or a device would replace the node: only
      * a regular file, or nothing, may be replaced. */
-    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
-        return fail_why(why, why_len, "replace", path,
-                        S_ISDIR(st.st_mode) ? EISDIR : EEXIST);
+    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+        if (S_ISDIR(st.st_mode))
+            return fail_why(why, why_len, "replace", path, EISDIR);
+        if (why && why_len)
+            snprintf(why, why_len, "cannot replace '%s': not a regular file",
+                     path);
+        return -1;
+    }
     temp = malloc(strlen(path) + sizeof suffix);
     if (!temp)
         return fail_why(why, why_len, "write", path, ENOMEM);

@@ -55,22 +55,44 @@ static int parse_line(const char *cmd, char *text, long line, double a[3])
     return 0;
 }
 
+/* Reads one line of at most CLI_MAX_LINE bytes into buf (NUL-terminated,
+ * newline dropped). Returns its length, -1 at the end of input, -2 for a
+ * line too long (the rest of it is skipped), -3 for a NUL byte in it. A
+ * fixed buffer: no input can make us allocate without bound. */
+static long read_line(char *buf)
+{
+    long len = 0;
+    int c, nul = 0;
+
+    while ((c = getchar()) != EOF && c != '\n') {
+        if (c == '\0') nul = 1;
+        if (len < CLI_MAX_LINE) buf[len] = (char)c;
+        len++;
+    }
+    if (c == EOF && len == 0) return -1;
+    if (len > CLI_MAX_LINE) return -2;
+    buf[len] = '\0';
+    return nul ? -3 : len;
+}
+
 int cli_triples_stdin(const char *cmd, cli_triple_fn each, void *ctx)
 {
-    char *buf = NULL;
-    size_t cap = 0;
-    ssize_t len;
-    long line = 0;
+    static char buf[CLI_MAX_LINE + 1]; /* the program's own, one caller */
+    long len, line = 0;
     int rc = CLI_OK;
 
-    while (rc == CLI_OK && (len = getline(&buf, &cap, stdin)) >= 0) {
+    while (rc == CLI_OK && (len = read_line(buf)) != -1) {
         double a[3];
         int kind;
 
         line++;
-        if (len > 0 && buf[len - 1] == '\n')
-            buf[--len] = '\0';
-        if (strlen(buf) != (size_t)len) {
+        if (len == -2) {
+            cli_error(cmd, "standard input line %ld: longer than %d bytes",
+                      line, CLI_MAX_LINE);
+            rc = CLI_FAIL;
+            break;
+        }
+        if (len == -3) {
             cli_error(cmd, "standard input line %ld: contains a NUL byte",
                       line);
             rc = CLI_FAIL;
@@ -86,7 +108,6 @@ int cli_triples_stdin(const char *cmd, cli_triple_fn each, void *ctx)
         cli_error(cmd, "cannot read standard input: %s", strerror(errno));
         rc = CLI_FAIL;
     }
-    free(buf);
     return rc;
 }
 

@@ -12,7 +12,11 @@
     "Lines that are empty or blank and lines whose first non-blank\n"        \
     "character is '#' are skipped. A malformed line (not exactly three\n"    \
     "finite numbers) stops the command with exit status 1 and a message\n"   \
-    "naming its line number; the lines before it have been printed."
+    "naming its line number; the lines before it have been printed. A\n"  \
+    "line may be at most 4096 bytes long."
+
+/* The longest line read from standard input, in bytes (newline excluded). */
+#define CLI_MAX_LINE 4096
 
 /* Handles one triple; line is its line number on standard input, 0 for
  * the command line. Returns CLI_OK to go on, else the exit status. */

@@ -140,3 +140,12 @@ int cli_choice(const char *cmd, const char *what, const char *text,
     cli_error(cmd, "%s: '%s' is not one of %s", what, text, list);
     return -1;
 }
+
+int cli_output_check(const char *cmd, const char *output, const char *ext)
+{
+    if (!output)
+        return cli_usage(cmd, "no output file (give -o FILE%s)", ext);
+    if (output[0] == '\0')
+        return cli_usage(cmd, "-o: the file name is empty");
+    return CLI_OK;
+}

@@ -57,6 +57,11 @@ cli_arg_kind cli_args_next(cli_args *a, const cli_option **opt,
 const cli_option *cli_option_find(const cli_option *table, const char *name,
                                   size_t len);
 
+/* The -o FILE of a command that writes one: CLI_OK, or after printing
+ * the usage error CLI_USAGE when it is missing ("give -o FILE.EXT", ext
+ * may be "") or empty. */
+int cli_output_check(const char *cmd, const char *output, const char *ext);
+
 /* Finds text in a NULL-terminated list of names; prints "WHAT: 'text' is
  * not one of a, b" and returns -1 if it is not there. */
 int cli_choice(const char *cmd, const char *what, const char *text,

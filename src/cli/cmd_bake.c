@@ -103,10 +103,8 @@ int cli_bake(const cli_command *self, int argc, char **argv)
     }
     if (kind != CLI_ARG_END)
         return kind == CLI_ARG_HELP ? CLI_OK : CLI_USAGE;
-    if (!output)
-        return cli_usage(cmd, "no output file (give -o FILE)");
-    if (output[0] == '\0')
-        return cli_usage(cmd, "-o: the file name is empty");
+    if ((rc = cli_output_check(cmd, output, "")) != CLI_OK)
+        return rc;
     rc = cli_material_build(&mat, cmd, TSB_PATH_VECTOR, &model);
     if (rc != CLI_OK)
         return rc;

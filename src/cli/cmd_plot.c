@@ -410,10 +410,8 @@ int cli_plot(const cli_command *self, int argc, char **argv)
     }
     if (kind != CLI_ARG_END)
         return kind == CLI_ARG_HELP ? CLI_OK : CLI_USAGE;
-    if (!output)
-        return cli_usage(cmd, "no output file (give -o FILE.svg)");
-    if (output[0] == '\0')
-        return cli_usage(cmd, "-o: the file name is empty");
+    if ((rc = cli_output_check(cmd, output, ".svg")) != CLI_OK)
+        return rc;
     if (fig < 0)
         return cli_usage(cmd, "no figure (give --figure ratio, g-over-cos or rho)");
     job.fig = (figure)fig;

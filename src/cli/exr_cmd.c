@@ -99,10 +99,9 @@ static int write_file(cli_exr_args *a, const char *cmd, const tsb_model *model,
     tsb_diag diag;
     tsb_status st;
 
-    if (!a->output)
-        return cli_usage(cmd, "no output file (give -o FILE.exr)");
-    if (a->output[0] == '\0')
-        return cli_usage(cmd, "-o: the file name is empty");
+    int rc = cli_output_check(cmd, a->output, ".exr");
+    if (rc != CLI_OK)
+        return rc;
     if (cli_signals_install() != 0) {
         cli_error(cmd, "cannot install signal handlers: %s", strerror(errno));
         return CLI_FAIL;

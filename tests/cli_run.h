@@ -16,6 +16,7 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -188,11 +189,29 @@ static inline void collect(child *c, const char *input, run_result *r)
                                    : 128 + WTERMSIG(wstatus);
 }
 
+/* The devices some tests point the program at must still be devices
+ * after every run: a writer that replaced one would break the machine
+ * (once in this project's history /dev/null became a regular file, cause
+ * unknown; this finds the run that does it). */
+static inline void assert_devices_intact(const char *const *args)
+{
+    static const char *const devices[] = { "/dev/null", "/dev/full", "/dev/zero" };
+    for (size_t i = 0; i < sizeof devices / sizeof devices[0]; ++i) {
+        struct stat st;
+        if (stat(devices[i], &st) == 0 && !S_ISCHR(st.st_mode)) {
+            print_error("%s is no longer a character device after running '%s %s'\n",
+                        devices[i], args[0], args[1] ? args[1] : "");
+            fail();
+        }
+    }
+}
+
 static inline void run_v(run_result *r, const run_opts *o,
                          const char *const *args)
 {
     child c = spawn(args, o);
     collect(&c, o ? o->input : NULL, r);
+    assert_devices_intact(args);
 }
 
 static inline void run_free(run_result *r)

@@ -1,0 +1,151 @@
+/* bench.h - what the files of "tsbrdf bench" share (cmd_bench.c is the
+ * command; bench_run.c the rows, timing and temporary files; bench_paths.c,
+ * bench_merl.c, bench_lobes.c, bench_effects.c the tasks; bench_report.c
+ * the references text and the plot). */
+#ifndef TSB_CLI_BENCH_H
+#define TSB_CLI_BENCH_H
+
+#include "cli.h"
+#include "progress.h"
+
+#include <tsbrdf.h>
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+#define BENCH_LIST_MAX 16
+#define BENCH_REPEAT_MAX 1000
+#define BENCH_SEED 1967u         /* the paper's year; pairs use it, bins */
+#define BENCH_BIN_SUB 16         /* +1, lobe points +2                    */
+#define BENCH_ALBEDO_PSI 45.0
+#define BENCH_LOBE_PSI_COUNT 4
+
+#define CHECK_EVERY 4096 /* points between two looks at the signal flag */
+
+/* The lobes' incidence angles: tsbrdf lobes' default (the paper's Fig. 2). */
+extern const double lobe_psi[BENCH_LOBE_PSI_COUNT];
+
+typedef struct rng {
+    uint64_t s;
+} rng;
+
+typedef struct err_acc {
+    double max, sum2;
+    long long n;
+} err_acc;
+
+typedef struct bench_plan {
+    int threads[BENCH_LIST_MAX], nthreads;
+    int supersample[BENCH_LIST_MAX], nsupersample;
+    int repeat, csv, quick;
+    const char *plot;
+    long eval_pairs;     /* G and rho                                */
+    long merl_pairs;     /* the first of them, for merl-lookup       */
+    int merl_bins;       /* merl-binmean                             */
+    int lobe_sizes[4], nlobe_sizes;
+    int lobe_size;       /* lobes-pixel, -compression, effects-lobes  */
+    long lobe_points;    /* bilinear error points per psi            */
+    int albedo_max, albedo_ref;
+} bench_plan;
+
+typedef struct bench_row {
+    const char *task;
+    char setting[32];
+    double seconds;          /* NaN: empty */
+    long long bytes;         /* < 0: empty */
+    double max_err, rms_err; /* NaN: empty */
+} bench_row;
+
+typedef struct bench {
+    const char *cmd;
+    const bench_plan *plan;
+    tsb_model model;  /* the material, vector path */
+    tsb_model paper;  /* the same, paper path      */
+    char *dir;        /* the temporary directory, NULL until made */
+    char *merl_path, *lobes_path;
+    double *times;    /* plan->repeat timings      */
+    bench_row *rows;
+    size_t nrows, printed;
+    int bins_used;    /* merl-binmean bins with a mean > 0 */
+    const char *tmp_base;
+    cli_progress *progress;  /* by rows: rows_done of rows_total        */
+    int rows_done, rows_total;
+} bench;
+
+#define BENCH_MAX_ROWS 512 /* 16 x 16 merl-threads rows and all the others */
+typedef struct paper_pair {
+    double psi, theta, phi; /* degrees */
+} paper_pair;
+
+typedef struct merl_bin {
+    size_t cell;                /* phi_d + 180 (theta_d + 90 theta_h) */
+    double mean[TSB_CHANNELS];
+} merl_bin;
+
+
+double now(void);
+int cmp_double(const void *a, const void *b);
+double median(double *v, int n);
+uint64_t rng_u64(rng *r);
+double rng_unit(rng *r);
+tsb_vec3 rng_hemisphere(rng *r);
+void err_add(err_acc *e, double value, long double ref);
+bench_row *add_row(bench *b, const char *task, const char *setting);
+void set_errors(bench_row *r, const err_acc *e);
+void advance(bench *b, int n);
+void flush_rows(bench *b);
+void put_row(bench *b, const char *task, const char *setting,
+                    double seconds, long long bytes, const err_acc *e);
+int failed(const bench *b, const char *what, tsb_status st,
+                  const tsb_diag *diag);
+int stopped(void);
+long long file_bytes(const char *path);
+int make_dir(bench *b);
+int remove_dir(bench *b);
+paper_pair *draw_pairs(long count, tsb_vec3 *wi, tsb_vec3 *wo,
+                              long nvec);
+int time_path(bench *b, const paper_pair *p, long n, int rho,
+                     const tsb_model *m, tsb_path path, double *per_million);
+int task_paths(bench *b, const paper_pair *p, int rho);
+int time_bake(bench *b, const tsb_model *m, int threads, int n,
+                     double *table, double *seconds);
+int write_table(bench *b, const double *table, double *seconds,
+                       long long *bytes);
+int bin_means(bench *b, merl_bin *bins);
+void std_coords(tsb_vec3 w, double *theta, double *phi);
+void lookup_errors(const bench *b, const double *table,
+                          const tsb_vec3 *wi, const tsb_vec3 *wo,
+                          err_acc *e);
+void binmean_errors(const bench *b, const double *table,
+                           const merl_bin *bins, err_acc *e);
+void setting_ss(char *buf, size_t len, int n);
+int task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo);
+double as_float(double x);
+double as_half(double x);
+int lobe_image(const tsb_model *m, double psi, int size,
+                      double (*store)(double), double *img);
+int lobe_errors(bench *b, int size, double (*store)(double),
+                       err_acc *e);
+int lobes_measure(bench *b, const tsb_model *m, int size,
+                         tsb_exr_pixel pixel, tsb_exr_compression compression,
+                         double *seconds, long long *bytes);
+int lobes_row(bench *b, const char *task, const char *setting,
+                     int size, tsb_exr_pixel pixel,
+                     tsb_exr_compression compression,
+                     double (*store)(double));
+int task_lobes(bench *b);
+int task_albedo(bench *b);
+int effects_model(bench *b, int which, tsb_model *m);
+int task_effects_merl(bench *b);
+int task_effects_lobes(bench *b);
+void put_wrapped(const char *head, const char *text);
+int has_task(const bench *b, const char *task);
+void put_references(const bench *b);
+int write_plot(bench *b, const char *material);
+int plot_target_ok(const char *cmd, const char *path);
+
+#endif

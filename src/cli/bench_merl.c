@@ -1,0 +1,254 @@
+/* bench_merl.c - "tsbrdf bench": the MERL rows: bakes, the write, lookups and bin means. */
+#include "bench.h"
+
+#include "args.h"
+#include "numbers.h"
+#include "options.h"
+#include "signals.h"
+#include "svg.h"
+
+#include <errno.h>
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+/* ------------------------------------------------------------------ */
+/* MERL.                                                               */
+/* ------------------------------------------------------------------ */
+
+static const double merl_scale[TSB_CHANNELS] = {
+    TSB_MERL_SCALE_R, TSB_MERL_SCALE_G, TSB_MERL_SCALE_B};
+
+/* Median seconds of --repeat bakes into table. */
+int time_bake(bench *b, const tsb_model *m, int threads, int n,
+                     double *table, double *seconds)
+{
+    tsb_bake_options bo;
+    int r;
+
+    memset(&bo, 0, sizeof bo);
+    bo.threads = threads;
+    bo.supersample = n;
+    bo.progress = cli_progress_report;
+    bo.progress_user = b->progress;
+    for (r = 0; r < b->plan->repeat; r++) {
+        double t0 = now();
+        tsb_status st = tsb_merl_bake(m, &bo, table);
+        b->times[r] = now() - t0;
+        if (st != TSB_OK)
+            return failed(b, "bake", st, NULL);
+    }
+    *seconds = median(b->times, b->plan->repeat);
+    return CLI_OK;
+}
+
+/* Writes table to the directory (timed; file left for the caller). */
+int write_table(bench *b, const double *table, double *seconds,
+                       long long *bytes)
+{
+    tsb_diag diag;
+    tsb_status st;
+    double t0 = now();
+
+    diag.message[0] = '\0';
+    st = tsb_merl_write(b->merl_path, table, cli_progress_report, b->progress,
+                        &diag);
+    *seconds = now() - t0;
+    if (st != TSB_OK)
+        return failed(b, "write", st, &diag);
+    *bytes = file_bytes(b->merl_path);
+    return CLI_OK;
+}
+
+/* The bins of merl-binmean and their means over 16^3 stratified points
+ * (tsb_merl_sample_dirs at the sub-bin centres; rho 0 below the horizon,
+ * as the bake counts it). */
+
+int bin_means(bench *b, merl_bin *bins)
+{
+    const int n = BENCH_BIN_SUB;
+    rng r;
+    int q;
+
+    r.s = BENCH_SEED + 1u;
+    b->bins_used = 0;
+    for (q = 0; q < b->plan->merl_bins; q++) {
+        merl_bin *bin = &bins[q];
+        double acc[TSB_CHANNELS] = {0.0, 0.0, 0.0};
+        int i = (int)(rng_u64(&r) % TSB_MERL_THETA_H);
+        int j = (int)(rng_u64(&r) % TSB_MERL_THETA_D);
+        int k = (int)(rng_u64(&r) % TSB_MERL_PHI_D);
+        int sa, sb, sc, c;
+
+        if (stopped())
+            return failed(b, "merl", TSB_ERR_CANCELLED, NULL);
+        bin->cell = (size_t)k +
+                    (size_t)TSB_MERL_PHI_D * ((size_t)j + TSB_MERL_THETA_D * (size_t)i);
+        for (sa = 0; sa < n; sa++)
+            for (sb = 0; sb < n; sb++)
+                for (sc = 0; sc < n; sc++) {
+                    tsb_vec3 wi, wo;
+                    double rho[TSB_CHANNELS];
+                    if (tsb_merl_sample_dirs(i, j, k, TSB_SAMPLE_CENTRE, n, sa,
+                                             sb, sc, &wi, &wo) != TSB_OK ||
+                        !(wi.z > 0.0) || !(wo.z >= 0.0) ||
+                        tsb_eval(&b->model, wi, wo, rho) != TSB_OK)
+                        continue;
+                    for (c = 0; c < TSB_CHANNELS; c++)
+                        acc[c] += rho[c];
+                }
+        for (c = 0; c < TSB_CHANNELS; c++)
+            bin->mean[c] = acc[c] / ((double)n * n * n);
+        if (bin->mean[0] > 0 || bin->mean[1] > 0 || bin->mean[2] > 0)
+            b->bins_used++;
+    }
+    return CLI_OK;
+}
+
+/* Std coordinates of a direction, as a MERL reader takes them. */
+void std_coords(tsb_vec3 w, double *theta, double *phi)
+{
+    *theta = acos(fmax(-1.0, fmin(1.0, w.z)));
+    *phi = atan2(w.y, w.x);
+}
+
+void lookup_errors(const bench *b, const double *table,
+                          const tsb_vec3 *wi, const tsb_vec3 *wo,
+                          err_acc *e)
+{
+    long i;
+    int c;
+
+    for (i = 0; i < b->plan->merl_pairs; i++) {
+        double rho[TSB_CHANNELS], rgb[3], ti, pi, to, po;
+        if (tsb_eval(&b->model, wi[i], wo[i], rho) != TSB_OK)
+            continue;
+        std_coords(wi[i], &ti, &pi);
+        std_coords(wo[i], &to, &po);
+        tsb_merl_lookup(table, ti, pi, to, po, rgb);
+        for (c = 0; c < TSB_CHANNELS; c++)
+            err_add(e, rgb[c], rho[c]);
+    }
+}
+
+void binmean_errors(const bench *b, const double *table,
+                           const merl_bin *bins, err_acc *e)
+{
+    int q, c;
+    for (q = 0; q < b->plan->merl_bins; q++)
+        for (c = 0; c < TSB_CHANNELS; c++)
+            err_add(e, table[(size_t)c * TSB_MERL_CELLS + bins[q].cell] *
+                           merl_scale[c],
+                    bins[q].mean[c]);
+}
+
+void setting_ss(char *buf, size_t len, int n)
+{
+    if (n <= 1)
+        snprintf(buf, len, "centre");
+    else
+        snprintf(buf, len, "ss%d", n);
+}
+
+/* merl-lookup, merl-binmean, merl-write, merl-threads. */
+int task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
+{
+    const bench_plan *p = b->plan;
+    double *table = malloc(sizeof(double) * TSB_MERL_VALUES);
+    merl_bin *bins = malloc(sizeof *bins * (size_t)p->merl_bins);
+    bench_row look[BENCH_LIST_MAX], mean[BENCH_LIST_MAX];
+    long long bytes = -1;
+    int s, t, rc = CLI_OK;
+
+    if (!table || !bins) {
+        rc = failed(b, "merl", TSB_ERR_NOMEM, NULL);
+        goto done;
+    }
+    /* Touch every page once, and start OpenMP's threads with one untimed
+     * bake, so that no timing pays for a first use. */
+    memset(table, 0, sizeof(double) * TSB_MERL_VALUES);
+    {
+        tsb_bake_options bo;
+        tsb_status st;
+        memset(&bo, 0, sizeof bo);
+        bo.progress = cli_progress_report;
+        bo.progress_user = b->progress;
+        if ((st = tsb_merl_bake(&b->model, &bo, table)) != TSB_OK) {
+            rc = failed(b, "bake", st, NULL);
+            goto done;
+        }
+    }
+    if ((rc = bin_means(b, bins)) != CLI_OK)
+        goto done;
+    for (s = 0; s < p->nsupersample; s++) {
+        err_acc el, eb;
+        double sec, wsec;
+        memset(&el, 0, sizeof el);
+        memset(&eb, 0, sizeof eb);
+        if ((rc = time_bake(b, &b->model, 0, p->supersample[s], table,
+                            &sec)) != CLI_OK ||
+            (rc = write_table(b, table, &wsec, &bytes)) != CLI_OK)
+            goto done;
+        remove(b->merl_path);
+        if (stopped()) {
+            rc = failed(b, "merl", TSB_ERR_CANCELLED, NULL);
+            goto done;
+        }
+        lookup_errors(b, table, wi, wo, &el);
+        binmean_errors(b, table, bins, &eb);
+        memset(&look[s], 0, sizeof look[s]);
+        look[s].task = "merl-lookup";
+        setting_ss(look[s].setting, sizeof look[s].setting, p->supersample[s]);
+        look[s].seconds = sec;
+        look[s].bytes = bytes;
+        look[s].max_err = look[s].rms_err = NAN;
+        mean[s] = look[s];
+        mean[s].task = "merl-binmean";
+        set_errors(&look[s], &el);
+        set_errors(&mean[s], &eb);
+        advance(b, 2); /* its merl-lookup and merl-binmean rows */
+    }
+    for (s = 0; s < p->nsupersample; s++)
+        if (b->nrows < BENCH_MAX_ROWS)
+            b->rows[b->nrows++] = look[s];
+    for (s = 0; s < p->nsupersample; s++)
+        if (b->nrows < BENCH_MAX_ROWS)
+            b->rows[b->nrows++] = mean[s];
+    flush_rows(b);
+
+    /* The write of the last table, --repeat times. */
+    for (s = 0; s < p->repeat; s++) {
+        double sec;
+        if ((rc = write_table(b, table, &sec, &bytes)) != CLI_OK)
+            goto done;
+        remove(b->merl_path);
+        b->times[s] = sec;
+    }
+    put_row(b, "merl-write", "write", median(b->times, p->repeat), bytes,
+            NULL);
+
+    /* The bake per thread count and level (issue 2's benchmark). */
+    for (t = 0; t < p->nthreads; t++) {
+        for (s = 0; s < p->nsupersample; s++) {
+            char setting[32];
+            double sec;
+            size_t w;
+            if ((rc = time_bake(b, &b->model, p->threads[t],
+                                p->supersample[s], table, &sec)) != CLI_OK)
+                goto done;
+            w = (size_t)snprintf(setting, sizeof setting, "t%d ",
+                                 p->threads[t]);
+            setting_ss(setting + w, sizeof setting - w, p->supersample[s]);
+            put_row(b, "merl-threads", setting, sec, -1, NULL);
+        }
+    }
+done:
+    free(bins);
+    free(table);
+    return rc;
+}
+

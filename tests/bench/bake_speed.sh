@@ -55,36 +55,13 @@ case $ROUNDS in
 esac
 [ -x "$BIN" ] || { echo "bake_speed.sh: no program at $BIN (build first)" >&2; exit 2; }
 
-TMP=$(mktemp -d "$DIR/tsb-bake-speed.XXXXXX")
-DRIVER=
-cleanup() {
-    # Stop the timing driver (it kills the command it is running), then
-    # remove every file this run made.
-    if [ -n "$DRIVER" ]; then kill "$DRIVER" 2>/dev/null || true; wait "$DRIVER" 2>/dev/null || true; fi
-    rm -rf "$TMP"
-}
-trap cleanup EXIT
-trap 'exit 130' INT
-trap 'exit 143' TERM
+. "$HERE/common.sh"
+bench_start bake-speed
 
-# Does our writer fsync? (src/lib/safe_file.c, tsb_safe_commit)
-if grep -q 'fsync(fileno' "$ROOT/src/lib/safe_file.c" 2>/dev/null; then
-    WRITER_SYNC="yes: tsb_safe_commit fsyncs the temporary, renames it over the target, then fsyncs the directory"
-else
-    WRITER_SYNC="not found in src/lib/safe_file.c"
-fi
+WRITER_SYNC="no: tsb_safe_commit closes the temporary and renames it over the target (src/lib/safe_file.c)"
 
-echo "== machine"
-echo "date:      $(date -u +%Y-%m-%dT%H:%M:%SZ)"
-echo "cpu:       $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //')"
-echo "nproc:     $(nproc)"
-echo "memory:    $(free -g | awk '/^Mem:/ {print $2 " GiB total, " $7 " GiB available"}')"
-echo "kernel:    $(uname -sr)"
-echo "disk:      $(df -T "$TMP" | awk 'NR==2 {print $2 " on " $1 " (" $7 ")"}')"
-echo "tsbrdf:    $("$BIN" --version 2>/dev/null | head -1 || echo '?') ($(grep -m1 '^CMAKE_BUILD_TYPE' "$ROOT/build/CMakeCache.txt" 2>/dev/null | sed 's/.*=//' || echo '?') build, $(grep -m1 '^CMAKE_C_COMPILER:' "$ROOT/build/CMakeCache.txt" 2>/dev/null | sed 's/.*=//' || echo '?'))"
+bench_machine
 echo "python:    $(python3 -c 'import sys, numpy; print(sys.version.split()[0], "numpy", numpy.__version__)')"
-echo "load avg:  $(cut -d' ' -f1-3 /proc/loadavg) (1, 5, 15 min) at start"
-echo "OMP_NUM_THREADS: ${OMP_NUM_THREADS:-(unset)}"
 echo "writer fsync: $WRITER_SYNC"
 echo "rounds:    $ROUNDS timed (+1 warm-up), interleaved; files in $TMP"
 echo

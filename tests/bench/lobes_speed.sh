@@ -62,25 +62,10 @@ done
 [ -x "$BIN" ] || { echo "lobes_speed.sh: no program at $BIN (build first)" >&2; exit 2; }
 [ -x "$ENGINE" ] || { echo "lobes_speed.sh: no evaluation timer at $ENGINE (build first)" >&2; exit 2; }
 
-TMP=$(mktemp -d "$DIR/tsb-lobes-speed.XXXXXX")
-DRIVER=
-cleanup() {
-    if [ -n "$DRIVER" ]; then kill "$DRIVER" 2>/dev/null || true; wait "$DRIVER" 2>/dev/null || true; fi
-    rm -rf "$TMP"
-}
-trap cleanup EXIT
-trap 'exit 130' INT
-trap 'exit 143' TERM
+. "$HERE/common.sh"
+bench_start lobes-speed
 
-echo "== machine"
-echo "date:      $(date -u +%Y-%m-%dT%H:%M:%SZ)"
-echo "cpu:       $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //')"
-echo "nproc:     $(nproc)"
-echo "kernel:    $(uname -sr)"
-echo "disk:      $(df -T "$TMP" | awk 'NR==2 {print $2 " on " $1 " (" $7 ")"}')"
-echo "tsbrdf:    $("$BIN" --version 2>/dev/null | head -1 || echo '?') ($(grep -m1 '^CMAKE_BUILD_TYPE' "$ROOT/build/CMakeCache.txt" 2>/dev/null | sed 's/.*=//' || echo '?') build)"
-echo "load avg:  $(cut -d' ' -f1-3 /proc/loadavg) (1, 5, 15 min) at start"
-echo "OMP_NUM_THREADS: ${OMP_NUM_THREADS:-(unset)}"
+bench_machine
 echo "rounds:    $ROUNDS timed (+1 warm-up), interleaved; $COUNT slices of $SIZE x $SIZE; files in $TMP"
 echo
 

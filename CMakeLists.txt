@@ -55,46 +55,81 @@ endif()
 find_package(OpenEXR CONFIG REQUIRED)
 
 # ---------------------------------------------------------------- library
-set(TSB_LIB_SOURCES
-  src/lib/status.c
-  src/lib/angles.c
-  src/lib/geometry.c
-  src/lib/paper_geometry.c
-  src/lib/masking.c
-  src/lib/fresnel.c
-  src/lib/facets.c
-  src/lib/material.c
-  src/lib/materials.c
-  src/lib/model.c
-  src/lib/long_double.c
-  src/lib/albedo.c
-  src/lib/merl.c
-  src/lib/safe_file.c
-  src/lib/lobes.c
-  src/lib/exr_write.c
-  src/lib/info.c
+# Three layers (docs/architecture.md): src/core, the model alone (no I/O, no
+# OpenEXR, no OpenMP); src/io, the files; src/tool, the program.
+set(TSB_CORE_SOURCES
+  src/core/status.c
+  src/core/angles.c
+  src/core/pair.c
+  src/core/facets.c
+  src/core/fresnel.c
+  src/core/masking.c
+  src/core/model.c
+  src/core/material.c
+  src/core/presets.c
+  src/core/albedo.c
 )
+# The paper's path compiled a second time in long double (src/core/real.h),
+# with the reference evaluation that uses it: checking aids, internal.
+set(TSB_CORE_LD_SOURCES
+  src/core/angles.c
+  src/core/pair.c
+  src/core/facets.c
+  src/core/fresnel.c
+  src/core/masking.c
+  src/core/reference.c
+)
+set(TSB_IO_SOURCES
+  src/io/atomic_file.c
+  src/io/merl.c
+  src/io/exr_pixels.c
+  src/io/exr_lobes.c
+)
+# The file inspector behind `tsbrdf info`: the program's, not the library's.
+set(TSB_INSPECT_SOURCES src/io/inspect.c)
 
-add_library(tsbrdf_objects OBJECT ${TSB_LIB_SOURCES})
-set_target_properties(tsbrdf_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(tsbrdf_objects PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/lib)
-target_compile_options(tsbrdf_objects PRIVATE ${TSB_WARNINGS})
-target_compile_definitions(tsbrdf_objects PRIVATE _POSIX_C_SOURCE=200809L)
+# Every object is built with hidden visibility: the shared library exports
+# the functions tsbrdf.h marks TSB_API and nothing else (tests/api_exports.sh).
+function(tsb_objects name)
+  add_library(${name} OBJECT ${ARGN})
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON
+    C_VISIBILITY_PRESET hidden)
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/core ${CMAKE_CURRENT_SOURCE_DIR}/src/io)
+  target_compile_options(${name} PRIVATE ${TSB_WARNINGS})
+  target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L)
+endfunction()
+tsb_objects(tsbrdf_core ${TSB_CORE_SOURCES})
+tsb_objects(tsbrdf_core_ld ${TSB_CORE_LD_SOURCES})
+target_compile_definitions(tsbrdf_core_ld PRIVATE TSB_REAL_LD=1)
+tsb_objects(tsbrdf_io ${TSB_IO_SOURCES})
+tsb_objects(tsbrdf_inspect ${TSB_INSPECT_SOURCES})
 if(OpenMP_C_FOUND)
-  target_link_libraries(tsbrdf_objects PUBLIC OpenMP::OpenMP_C)
+  target_link_libraries(tsbrdf_io PUBLIC OpenMP::OpenMP_C)
 endif()
 # The imported target marks OpenEXR's headers as system headers (they use
 # C11 anonymous unions, which -pedantic would flag in our C99).
-target_link_libraries(tsbrdf_objects PRIVATE OpenEXR::OpenEXRCore)
+target_link_libraries(tsbrdf_io PRIVATE OpenEXR::OpenEXRCore)
+target_link_libraries(tsbrdf_inspect PRIVATE OpenEXR::OpenEXRCore)
 
-add_library(tsbrdf SHARED $<TARGET_OBJECTS:tsbrdf_objects>)
-add_library(tsbrdf_static STATIC $<TARGET_OBJECTS:tsbrdf_objects>)
+set(TSB_PUBLIC_OBJECTS $<TARGET_OBJECTS:tsbrdf_core> $<TARGET_OBJECTS:tsbrdf_io>)
+add_library(tsbrdf SHARED ${TSB_PUBLIC_OBJECTS})
+add_library(tsbrdf_static STATIC ${TSB_PUBLIC_OBJECTS})
 set_target_properties(tsbrdf_static PROPERTIES OUTPUT_NAME tsbrdf)
 set_target_properties(tsbrdf PROPERTIES VERSION ${PROJECT_VERSION}
-  SOVERSION ${PROJECT_VERSION_MAJOR})
-foreach(t tsbrdf tsbrdf_static)
+  SOVERSION ${PROJECT_VERSION_MAJOR}
+  LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/tsbrdf.map)
+target_link_options(tsbrdf PRIVATE
+  "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/tsbrdf.map")
+# The internal library: the public objects, the long double reference and
+# the inspector, with the internal headers (src/core, src/io). The program
+# and the tests link it; it is never installed.
+add_library(tsbrdf_internal STATIC ${TSB_PUBLIC_OBJECTS}
+  $<TARGET_OBJECTS:tsbrdf_core_ld> $<TARGET_OBJECTS:tsbrdf_inspect>)
+target_include_directories(tsbrdf_internal PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/core ${CMAKE_CURRENT_SOURCE_DIR}/src/io)
+foreach(t tsbrdf tsbrdf_static tsbrdf_internal)
   target_include_directories(${t} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -107,12 +142,13 @@ add_library(tsbrdf::tsbrdf ALIAS tsbrdf)
 add_library(tsbrdf::tsbrdf_static ALIAS tsbrdf_static)
 
 # ---------------------------------------------------------------- program
-file(GLOB TSB_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.c)
-add_executable(tsbrdf_cli ${TSB_CLI_SOURCES})
+file(GLOB_RECURSE TSB_TOOL_SOURCES CONFIGURE_DEPENDS src/tool/*.c)
+add_executable(tsbrdf_cli ${TSB_TOOL_SOURCES})
 set_target_properties(tsbrdf_cli PROPERTIES OUTPUT_NAME tsbrdf)
+target_include_directories(tsbrdf_cli PRIVATE src/tool src/tool/bench src/tool/plot)
 target_compile_options(tsbrdf_cli PRIVATE ${TSB_WARNINGS})
 target_compile_definitions(tsbrdf_cli PRIVATE _POSIX_C_SOURCE=200809L)
-target_link_libraries(tsbrdf_cli PRIVATE tsbrdf_static m)
+target_link_libraries(tsbrdf_cli PRIVATE tsbrdf_internal m)
 if(OpenMP_C_FOUND)
   target_link_libraries(tsbrdf_cli PRIVATE OpenMP::OpenMP_C)
 endif()

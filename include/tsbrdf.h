@@ -57,6 +57,14 @@
 extern "C" {
 #endif
 
+/* Marks what the shared library exports: the library is built with hidden
+ * visibility, so the functions declared here are all it exports. */
+#if defined(__GNUC__) && __GNUC__ >= 4
+#define TSB_API __attribute__((visibility("default")))
+#else
+#define TSB_API
+#endif
+
 /* ------------------------------------------------------------------ */
 /* Version. CMake reads these three macros from this file.             */
 /* ------------------------------------------------------------------ */
@@ -66,7 +74,7 @@ extern "C" {
 #define TSB_VERSION_STRING "0.1.0"
 
 /* The library's version string ("0.1.0"); never NULL. */
-const char *tsb_version(void);
+TSB_API const char *tsb_version(void);
 
 /* ------------------------------------------------------------------ */
 /* Status codes. Values are never renumbered; new codes go at the end. */
@@ -88,7 +96,7 @@ typedef enum tsb_status {
 
 /* A one-line, static description of a status; never NULL, also for values
  * outside the enum ("unknown status"). */
-const char *tsb_strerror(tsb_status status);
+TSB_API const char *tsb_strerror(tsb_status status);
 
 /* Detail of a failure in a function that touches files: which file and why
  * (for instance "cannot create 'out.binary.tmp.x1Y2z3': Permission denied").
@@ -108,12 +116,12 @@ typedef struct tsb_diag {
 /* Writes the effects as a comma-separated list in the order fresnel,
  * masking, diffuse ("fresnel,masking,diffuse"), or "none". Returns the
  * length the full text needs (as snprintf does); buf may be NULL if len is 0. */
-size_t tsb_effects_format(unsigned effects, char *buf, size_t len);
+TSB_API size_t tsb_effects_format(unsigned effects, char *buf, size_t len);
 
 /* Parses such a list ("none", or names separated by commas, each at most
  * once). TSB_ERR_UNKNOWN on an unknown or repeated name, an empty item or an
  * empty string. */
-tsb_status tsb_effects_parse(const char *text, unsigned *effects);
+TSB_API tsb_status tsb_effects_parse(const char *text, unsigned *effects);
 
 /* ------------------------------------------------------------------ */
 /* Vectors and the geometry of one direction pair.                      */
@@ -141,21 +149,21 @@ typedef struct tsb_pair {
  * degrees so that 90 deg gives cos = 0 exactly). Sums and differences of
  * the two directions are formed with half-angle identities, so grazing
  * pairs keep their digits. TSB_ERR_RANGE for a non-finite angle. */
-tsb_status tsb_pair_from_angles(double psi_deg, double theta_deg,
+TSB_API tsb_status tsb_pair_from_angles(double psi_deg, double theta_deg,
                                 double phi_deg, tsb_pair *pair);
 
 /* The pair for two directions (any length > 0; they are normalized).
  * TSB_ERR_DIRECTION for a zero or non-finite vector. */
-tsb_status tsb_pair_from_vectors(tsb_vec3 w_i, tsb_vec3 w_o, tsb_pair *pair);
+TSB_API tsb_status tsb_pair_from_vectors(tsb_vec3 w_i, tsb_vec3 w_o, tsb_pair *pair);
 
 /* Paper angles (degrees) of a direction pair: psi = angle(w_i, z),
  * th = angle(w_o, z), ph = azimuth of w_o measured from the forward side
  * of the plane of incidence, in (-180, 180]. Vectors need not be unit. */
-tsb_status tsb_angles_from_vectors(tsb_vec3 w_i, tsb_vec3 w_o, double *psi_deg,
+TSB_API tsb_status tsb_angles_from_vectors(tsb_vec3 w_i, tsb_vec3 w_o, double *psi_deg,
                                    double *theta_deg, double *phi_deg);
 
 /* Unit direction of zenith theta and azimuth phi (degrees). */
-tsb_vec3 tsb_dir_deg(double theta_deg, double phi_deg);
+TSB_API tsb_vec3 tsb_dir_deg(double theta_deg, double phi_deg);
 
 /* The angles of the spherical triangle of reflection, eq. (14), with every
  * inverse function taken in its correct quadrant (atan2 forms). Radians.
@@ -176,7 +184,7 @@ typedef struct tsb_paper_angles {
 
 /* Eq. (14) for paper angles in degrees. For w_i above the horizon and w_o
  * at or above it. TSB_ERR_RANGE for non-finite angles. */
-tsb_status tsb_paper_angles_deg(double psi_deg, double theta_deg,
+TSB_API tsb_status tsb_paper_angles_deg(double psi_deg, double theta_deg,
                                 double phi_deg, tsb_paper_angles *angles);
 
 /* ------------------------------------------------------------------ */
@@ -185,18 +193,18 @@ tsb_status tsb_paper_angles_deg(double psi_deg, double theta_deg,
 
 /* Eq. (5) without the constant b: D(alpha) = exp(-(c alpha_deg)^2), c per
  * degree, alpha in degrees. */
-double tsb_facet_D(double c_per_deg, double alpha_deg);
+TSB_API double tsb_facet_D(double c_per_deg, double alpha_deg);
 
 /* Z = 2 pi int_0^{pi/2} D(a) cos a sin a da (sr): the normalization that
  * makes D / Z a distribution of facet normals (int D_n cos alpha dw = 1).
  * Z = pi for c = 0. Accurate to a few ulp for any c >= 0. */
-double tsb_facet_norm(double c_per_deg);
+TSB_API double tsb_facet_norm(double c_per_deg);
 
 /* Unpolarized Fresnel reflectance F(psi', n - ik) from vacuum (eq. 7), for
  * cos_i = cos psi' (clamped to [0, 1]), n > 0, k >= 0. The form needs no tan
  * and has no cancellation for n < 1 (b is taken first, a = n k / b). The
  * matched index n = 1, k = 0 reflects nothing: F = 0 at every angle. */
-double tsb_fresnel(double cos_i, double n, double k);
+TSB_API double tsb_fresnel(double cos_i, double n, double k);
 
 /* G of Table I (the V-groove masking and shadowing factor, eqs. 16-21) for
  * projected angles in radians, psi_p in [0, pi/2], theta_p in [-pi/2, pi/2].
@@ -205,23 +213,15 @@ double tsb_fresnel(double cos_i, double n, double k);
  * algebraically equal to eq. (21a) with eq. (21b) (a = psi_p, b = theta_p;
  * interchanged in the shadowing region), exact at A = 0 (G = 1) and at
  * theta_p = +-pi/2 (G = 0). */
-double tsb_g_table1(double psi_p, double theta_p);
+TSB_API double tsb_g_table1(double psi_p, double theta_p);
 
 /* G / cos theta_p of Table I, finite at theta_p = +-pi/2 (where it is
  * 2 cos x / |sin x|). */
-double tsb_g_table1_over_cos(double psi_p, double theta_p);
-
-/* Eq. (21a) with eq. (21b) exactly as printed (masking form), for reading
- * and checking: 0/0 (NaN) at A = 0, and it loses digits near A = 0. */
-double tsb_g_eq21_printed(double psi_p, double theta_p);
-
-/* Eq. (21a) in the rationalized form G = 1 - A / (1 + sqrt(1 - A^2)) of the
- * design note: no 0/0 at A = 0, but cancellation as A -> 1. */
-double tsb_g_eq21_rationalized(double psi_p, double theta_p);
+TSB_API double tsb_g_table1_over_cos(double psi_p, double theta_p);
 
 /* The closed vector form of G (Blinn 1977; equal to Table I):
  * G = min(1, 2 cos_h cos_o / cos_d, 2 cos_h cos_i / cos_d). */
-double tsb_g_vector(const tsb_pair *pair);
+TSB_API double tsb_g_vector(const tsb_pair *pair);
 
 /* Which computation gives G / (cos psi cos th). */
 typedef enum tsb_path {
@@ -231,7 +231,7 @@ typedef enum tsb_path {
 
 /* G / cos th for paper angles (degrees) along the chosen path: the factor
  * of Fig. 7 and Fig. 10, finite at th = 90 deg. 0 below the horizon. */
-tsb_status tsb_g_over_cos_deg(tsb_path path, double psi_deg, double theta_deg,
+TSB_API tsb_status tsb_g_over_cos_deg(tsb_path path, double psi_deg, double theta_deg,
                               double phi_deg, double *value);
 
 /* ------------------------------------------------------------------ */
@@ -257,12 +257,12 @@ typedef struct tsb_material {
  * (0, TSB_MAX_INDEX], k in [0, TSB_MAX_INDEX], rho_d and s in
  * [0, TSB_MAX_LEVEL], no unknown effect bits.
  * TSB_ERR_RANGE names nothing; use tsb_material_problem() for the field. */
-tsb_status tsb_material_check(const tsb_material *m);
+TSB_API tsb_status tsb_material_check(const tsb_material *m);
 
 /* The name of the first invalid field ("c", "n", "k", "diffuse",
  * "specular", "effects"), "material" if m is NULL, or NULL if the
  * material is valid. */
-const char *tsb_material_problem(const tsb_material *m);
+TSB_API const char *tsb_material_problem(const tsb_material *m);
 
 /* How a specular level is given. */
 typedef enum tsb_spec_mode {
@@ -273,7 +273,7 @@ typedef enum tsb_spec_mode {
 
 /* Sets m->s from a level given in one of the forms above, using m->c and
  * m->rho_d as they are now (so set those first). */
-tsb_status tsb_material_set_specular(tsb_material *m, tsb_spec_mode mode,
+TSB_API tsb_status tsb_material_set_specular(tsb_material *m, tsb_spec_mode mode,
                                      const double value[TSB_CHANNELS]);
 
 /* A named material. Presets are constant data. */
@@ -287,13 +287,13 @@ typedef struct tsb_preset {
     double wavelength_um[TSB_CHANNELS]; /* wavelength of n, k per channel   */
 } tsb_preset;
 
-size_t tsb_preset_count(void);
+TSB_API size_t tsb_preset_count(void);
 /* The i-th preset (0 <= i < tsb_preset_count()), else NULL. */
-const tsb_preset *tsb_preset_at(size_t i);
+TSB_API const tsb_preset *tsb_preset_at(size_t i);
 /* The preset of that name, or NULL. The default material is "paper-al". */
-const tsb_preset *tsb_preset_find(const char *name);
+TSB_API const tsb_preset *tsb_preset_find(const char *name);
 /* The preset's material with s resolved from spec_mode and spec_value. */
-tsb_status tsb_preset_material(const tsb_preset *preset, tsb_material *m);
+TSB_API tsb_status tsb_preset_material(const tsb_preset *preset, tsb_material *m);
 #define TSB_DEFAULT_PRESET "paper-al"
 
 /* ------------------------------------------------------------------ */
@@ -308,7 +308,7 @@ typedef struct tsb_model {
 
 /* Checks the material and prepares the model. TSB_ERR_RANGE for an invalid
  * material or path. */
-tsb_status tsb_model_init(tsb_model *model, const tsb_material *material,
+TSB_API tsb_status tsb_model_init(tsb_model *model, const tsb_material *material,
                           tsb_path path);
 
 /* The terms of eq. (12) at one pair, after effects are applied (an effect
@@ -325,19 +325,19 @@ typedef struct tsb_terms {
  * 0 for a pair below the horizon. TSB_ERR_DIVERGENT (rho set to 0) when
  * masking is off and a direction is exactly grazing, where the
  * Pokrowski-Schulz form has no finite value. */
-tsb_status tsb_eval_pair(const tsb_model *model, const tsb_pair *pair,
+TSB_API tsb_status tsb_eval_pair(const tsb_model *model, const tsb_pair *pair,
                          double rho[TSB_CHANNELS]);
 
 /* Same with every term reported. terms->rho equals tsb_eval_pair's rho. */
-tsb_status tsb_eval_terms(const tsb_model *model, const tsb_pair *pair,
+TSB_API tsb_status tsb_eval_terms(const tsb_model *model, const tsb_pair *pair,
                           tsb_terms *terms);
 
 /* rho (1/sr) for two directions (normalized internally). */
-tsb_status tsb_eval(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
+TSB_API tsb_status tsb_eval(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
                     double rho[TSB_CHANNELS]);
 
 /* rho (1/sr) for paper angles in degrees: (psi; th, ph). */
-tsb_status tsb_eval_deg(const tsb_model *model, double psi_deg,
+TSB_API tsb_status tsb_eval_deg(const tsb_model *model, double psi_deg,
                         double theta_deg, double phi_deg,
                         double rho[TSB_CHANNELS]);
 
@@ -345,22 +345,9 @@ tsb_status tsb_eval_deg(const tsb_model *model, double psi_deg,
  * psi >= 90 deg (the specular reference is not defined there); 0 where the
  * reflected direction is below the horizon; TSB_ERR_DIVERGENT as above, or
  * when the reference itself is 0 (all terms off). */
-tsb_status tsb_eval_ratio_deg(const tsb_model *model, double psi_deg,
+TSB_API tsb_status tsb_eval_ratio_deg(const tsb_model *model, double psi_deg,
                               double theta_deg, double phi_deg,
                               double ratio[TSB_CHANNELS]);
-
-/* The reference: the paper's path (eq. 14 angles, Table I, eqs. 21, F, D)
- * evaluated in long double from the same source as the double paths, so
- * that a difference between them is rounding alone. The tests and
- * `tsbrdf bench` measure the double paths against it. Same conventions,
- * horizon rule and effects as tsb_eval_deg; model->path is ignored. */
-tsb_status tsb_eval_reference_deg(const tsb_model *model, double psi_deg,
-                                  double theta_deg, double phi_deg,
-                                  long double rho[TSB_CHANNELS]);
-
-/* G / cos th along the same long double path (0 below the horizon). */
-tsb_status tsb_g_over_cos_reference_deg(double psi_deg, double theta_deg,
-                                        double phi_deg, long double *value);
 
 /* The directional-hemispherical reflectance (albedo) for light from psi
  * (degrees, in [0, 90)): A = int rho cos th d(omega_o) over the outgoing
@@ -373,7 +360,7 @@ tsb_status tsb_g_over_cos_reference_deg(double psi_deg, double theta_deg,
  * evaluations. The vector path is used whatever model->path says. */
 #define TSB_ALBEDO_DEFAULT_SAMPLES 256
 #define TSB_ALBEDO_MAX_SAMPLES 8192
-tsb_status tsb_albedo_deg(const tsb_model *model, double psi_deg, int samples,
+TSB_API tsb_status tsb_albedo_deg(const tsb_model *model, double psi_deg, int samples,
                           double albedo[TSB_CHANNELS],
                           double error[TSB_CHANNELS]);
 
@@ -425,25 +412,25 @@ typedef struct tsb_bake_options {
  * = 0 for the plain sample), by the inverse of the MERL mapping:
  * w_in = R_y(theta_h) d, d = (sin td cos pd, sin td sin pd, cos td),
  * w_out = 2 (h . w_in) h - w_in. TSB_ERR_RANGE for an index out of range. */
-tsb_status tsb_merl_sample_dirs(int i, int j, int k, tsb_sample sample,
+TSB_API tsb_status tsb_merl_sample_dirs(int i, int j, int k, tsb_sample sample,
                                 int n, int a, int b, int c, tsb_vec3 *w_in,
                                 tsb_vec3 *w_out);
 
 /* Bakes the model into table[TSB_MERL_VALUES] (planar R, G, B, index
  * phi_d + 180 (theta_d + 90 theta_h), stored value = rho / scale of the
  * channel, 0 below the horizon). Parallel over theta_h with OpenMP. */
-tsb_status tsb_merl_bake(const tsb_model *model, const tsb_bake_options *opt,
+TSB_API tsb_status tsb_merl_bake(const tsb_model *model, const tsb_bake_options *opt,
                          double *table);
 
 /* Writes a table as a MERL file: a temporary file beside path, renamed over
  * path at the end. On failure or cancellation nothing is left and an
  * existing file at path is unchanged. */
-tsb_status tsb_merl_write(const char *path, const double *table,
+TSB_API tsb_status tsb_merl_write(const char *path, const double *table,
                           tsb_progress_fn progress, void *progress_user,
                           tsb_diag *diag);
 
 /* Bake and write in one call, with the same guarantees. */
-tsb_status tsb_merl_bake_file(const tsb_model *model,
+TSB_API tsb_status tsb_merl_bake_file(const tsb_model *model,
                               const tsb_bake_options *opt, const char *path,
                               tsb_diag *diag);
 
@@ -451,15 +438,15 @@ tsb_status tsb_merl_bake_file(const tsb_model *model,
  * doubles (free it with tsb_free). TSB_ERR_IO if it cannot be read,
  * TSB_ERR_FORMAT if the header is not 90 90 180 (little-endian int32) or
  * the size is not exactly TSB_MERL_FILE_SIZE. */
-tsb_status tsb_merl_read(const char *path, double **table, tsb_diag *diag);
+TSB_API tsb_status tsb_merl_read(const char *path, double **table, tsb_diag *diag);
 
 /* The bin of a (theta_half, theta_diff, phi_diff) triple (radians), exactly
  * as MERL's reader (BRDFRead.cpp) computes it, floor and clamp included. */
-void tsb_merl_bins(double theta_half, double theta_diff, double phi_diff,
+TSB_API void tsb_merl_bins(double theta_half, double theta_diff, double phi_diff,
                    int *i, int *j, int *k);
 
 /* MERL's std_coords_to_half_diff_coords, radians, operation for operation. */
-void tsb_merl_half_diff(double theta_in, double phi_in, double theta_out,
+TSB_API void tsb_merl_half_diff(double theta_in, double phi_in, double theta_out,
                         double phi_out, double *theta_half, double *phi_half,
                         double *theta_diff, double *phi_diff);
 
@@ -467,7 +454,7 @@ void tsb_merl_half_diff(double theta_in, double phi_in, double theta_out,
  * times the scale), for standard coordinates in radians. Like MERL's code
  * it knows no horizon: a direction below it still maps to some bin (the
  * CLI's lookup prints 0 there, as the model does). */
-void tsb_merl_lookup(const double *table, double theta_in, double phi_in,
+TSB_API void tsb_merl_lookup(const double *table, double theta_in, double phi_in,
                      double theta_out, double phi_out, double rgb[3]);
 
 /* ------------------------------------------------------------------ */
@@ -527,12 +514,12 @@ typedef struct tsb_exr_options {
  * TSB_ERR_RANGE (rgba all 0) for psi outside [0, 90), size outside 1 ..
  * TSB_EXR_MAX_SIZE, (x, y) outside the image, or a model that
  * tsb_model_init() did not make. */
-tsb_status tsb_lobe_pixel(const tsb_model *model, double psi_deg, int size,
+TSB_API tsb_status tsb_lobe_pixel(const tsb_model *model, double psi_deg, int size,
                           int x, int y, double rgba[4]);
 
 /* One slice pixel, same channels; width and height 1 .. TSB_EXR_MAX_SIZE
  * each, phi_d in [0, 180], square_theta_h nonzero for the MERL spacing. */
-tsb_status tsb_slice_pixel(const tsb_model *model, double phi_d_deg,
+TSB_API tsb_status tsb_slice_pixel(const tsb_model *model, double phi_d_deg,
                            int width, int height, int square_theta_h, int x,
                            int y, double rgba[4]);
 
@@ -552,84 +539,18 @@ tsb_status tsb_slice_pixel(const tsb_model *model, double phi_d_deg,
  * option out of range: lobes need height = 0 and square_theta_h = 0),
  * TSB_ERR_IO (the file), TSB_ERR_EXR (OpenEXR), TSB_ERR_NOMEM,
  * TSB_ERR_CANCELLED. */
-tsb_status tsb_lobes_write(const tsb_model *model, const double *psi_deg,
+TSB_API tsb_status tsb_lobes_write(const tsb_model *model, const double *psi_deg,
                            int count, const tsb_exr_options *opt,
                            const char *path, tsb_diag *diag);
 
 /* The same for image slices at phi_d[0..count-1] (degrees, each in
  * [0, 180], no two equal). */
-tsb_status tsb_slices_write(const tsb_model *model, const double *phi_d_deg,
+TSB_API tsb_status tsb_slices_write(const tsb_model *model, const double *phi_d_deg,
                             int count, const tsb_exr_options *opt,
                             const char *path, tsb_diag *diag);
 
-/* ------------------------------------------------------------------ */
-/* What a file holds (tsbrdf info): a MERL table or any EXR file.       */
-/* ------------------------------------------------------------------ */
-typedef enum tsb_info_kind { TSB_INFO_MERL = 1, TSB_INFO_EXR = 2 } tsb_info_kind;
-
-typedef struct tsb_info_channel {
-    char name[64];
-    char type[16];            /* "half", "float", "uint", "double"         */
-    int x_sampling, y_sampling; /* EXR subsampling; MERL: 1, 1             */
-    unsigned long long count; /* cells counted: MERL 1,458,000; EXR the
-                                 full-resolution level (0 for deep parts) */
-    unsigned long long zeros, negatives, nonfinite; /* -0 counts as zero;
-                                 negatives and zeros are finite cells     */
-    double min, max;          /* over the finite cells; 0 if there are none */
-} tsb_info_channel;
-
-typedef struct tsb_info_attr {
-    char name[64];
-    char type[32];            /* the EXR attribute type name               */
-    char value[512];          /* the value as text (may be cut short)      */
-} tsb_info_attr;
-
-typedef struct tsb_info_part {
-    char name[64];            /* EXR part name ("" if none); MERL: "table" */
-    int width, height;        /* EXR data window size; MERL: 180 x 8100    */
-    char storage[16];         /* "scanline", "tiled", "deepscanline",
-                                 "deeptile"; MERL: "planar"                */
-    char compression[16];     /* "none", "zip", ... (OpenEXR's names)      */
-    int channel_count;
-    tsb_info_channel *channels;
-    int attr_count;
-    tsb_info_attr *attrs;
-} tsb_info_part;
-
-typedef struct tsb_info {
-    tsb_info_kind kind;
-    long long file_size;      /* bytes                                     */
-    int dims[3];              /* MERL: 90 90 180; EXR: 0                   */
-    int part_count;
-    tsb_info_part *parts;
-} tsb_info;
-
-/* Reads the file at path and fills a newly allocated description (free it
- * with tsb_info_free; *info is NULL on failure). The kind is told by
- * content, not by name: an EXR file by its magic number 76 2f 31 01; a MERL
- * table by its header 90 90 180 or its size, then checked as
- * tsb_merl_read() does (so a table of the wrong size is a truncated or
- * oversized table, with that said in diag).
- *   MERL: one part "table", channels R, G, B of type "double", with the
- *   statistics of the values a reader sees: stored value times the
- *   channel's scale (the -1 "no data" of measured tables is negative).
- *   EXR: every part with its attributes (sorted by name, values as text:
- *   shortest round-trip numbers, strings quoted with control characters
- *   escaped, other types "<N bytes>") and channels. Every chunk of every
- *   part and level is read and decoded, one chunk in memory at a time; the
- *   statistics cover the full-resolution level; deep parts are listed and
- *   their chunks located, but their values are not read (count 0).
- * TSB_ERR_IO if the file cannot be opened or read, or is not a regular
- * file (a directory, a pipe); TSB_ERR_FORMAT if it is neither kind, or is
- * truncated or damaged anywhere, or a chunk decodes to more than 1 GiB;
- * TSB_ERR_NOMEM. Reentrant: OpenEXR's messages go to diag, never to
- * stderr. */
-tsb_status tsb_info_read(const char *path, tsb_info **info, tsb_diag *diag);
-/* Frees a description (NULL is fine). */
-void tsb_info_free(tsb_info *info);
-
 /* Frees memory returned by the library (NULL is fine). */
-void tsb_free(void *p);
+TSB_API void tsb_free(void *p);
 
 #ifdef __cplusplus
 }

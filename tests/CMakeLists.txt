@@ -23,36 +23,38 @@ if(TSB_SANITIZE)
     "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:exitcode=99")
 endif()
 
-function(tsb_test name)
-  add_executable(${name} ${name}.c ${ARGN})
+# tests/core, tests/io and tests/tool mirror the layers of src/; the
+# helpers they share stay in tests/.
+function(tsb_test name src)
+  add_executable(${name} ${src} ${ARGN})
   target_compile_options(${name} PRIVATE ${TSB_WARNINGS})
   target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L
     TSB_CLI_PATH="$<TARGET_FILE:tsbrdf_cli>"
     TSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-    ${PROJECT_SOURCE_DIR}/src/lib)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # OpenEXRCore too: the EXR tests write and read files of their own with
   # OpenEXR's C API (its imported target makes its headers system headers).
-  target_link_libraries(${name} PRIVATE tsbrdf_static OpenEXR::OpenEXRCore
+  target_link_libraries(${name} PRIVATE tsbrdf_internal OpenEXR::OpenEXRCore
     ${TSB_CMOCKA} m)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${TSB_TEST_ENV}")
 endfunction()
 
-file(GLOB _tsb_tests RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS test_*.c)
+file(GLOB _tsb_tests RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
+  test_*.c core/test_*.c io/test_*.c tool/test_*.c)
 foreach(_t IN LISTS _tsb_tests)
   get_filename_component(_n ${_t} NAME_WE)
-  tsb_test(${_n})
+  tsb_test(${_n} ${_t})
 endforeach()
 
 # The fuzz targets' functions, run on the seed corpus and on every crash the
 # fuzzers found (tests/fuzz/regressions), in every build.
 target_sources(test_fuzz_regressions PRIVATE fuzz/fuzz_merl_read.c
   fuzz/fuzz_info.c fuzz/fuzz_numbers.c fuzz/fuzz_file.c
-  ${PROJECT_SOURCE_DIR}/src/cli/numbers.c ${PROJECT_SOURCE_DIR}/src/cli/diag.c)
+  ${PROJECT_SOURCE_DIR}/src/tool/numbers.c ${PROJECT_SOURCE_DIR}/src/tool/diag.c)
 target_compile_definitions(test_fuzz_regressions PRIVATE TSB_FUZZ_NO_ENTRY)
 target_include_directories(test_fuzz_regressions PRIVATE
-  ${PROJECT_SOURCE_DIR}/src/cli)
+  ${PROJECT_SOURCE_DIR}/src/tool)
 if(TSB_FUZZ)
   add_subdirectory(fuzz)
 endif()
@@ -63,8 +65,7 @@ endif()
 add_executable(lobes_engine bench/lobes_engine.c)
 target_compile_options(lobes_engine PRIVATE ${TSB_WARNINGS})
 target_compile_definitions(lobes_engine PRIVATE _POSIX_C_SOURCE=200809L)
-target_include_directories(lobes_engine PRIVATE ${PROJECT_SOURCE_DIR}/src/lib)
-target_link_libraries(lobes_engine PRIVATE tsbrdf_static m)
+target_link_libraries(lobes_engine PRIVATE tsbrdf_internal m)
 if(OpenMP_C_FOUND)
   target_link_libraries(lobes_engine PRIVATE OpenMP::OpenMP_C)
 endif()
@@ -95,3 +96,13 @@ set_tests_properties(install_embed PROPERTIES TIMEOUT 120)
 if(TSB_SANITIZE AND TEST install_embed)
   set_tests_properties(install_embed PROPERTIES DISABLED TRUE)
 endif()
+
+# The shared library exports the API and nothing else.
+add_test(NAME api_exports COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/api_exports.sh
+  $<TARGET_FILE:tsbrdf> ${PROJECT_SOURCE_DIR}/include/tsbrdf.h)
+
+# The program's outputs, byte for byte, against checksums of an earlier
+# build (tests/tool/same_outputs.sh says which and when to renew them).
+add_test(NAME same_outputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tool/same_outputs.sh
+  $<TARGET_FILE:tsbrdf_cli> ${CMAKE_CURRENT_SOURCE_DIR}/tool/same_outputs.sums)
+set_tests_properties(same_outputs PROPERTIES TIMEOUT 300)

@@ -58,7 +58,7 @@ esac
 . "$HERE/common.sh"
 bench_start bake-speed
 
-WRITER_SYNC="no: tsb_safe_commit closes the temporary and renames it over the target (src/lib/safe_file.c)"
+WRITER_SYNC="no: tsb_safe_commit closes the temporary and renames it over the target (src/io/atomic_file.c)"
 
 bench_machine
 echo "python:    $(python3 -c 'import sys, numpy; print(sys.version.split()[0], "numpy", numpy.__version__)')"

@@ -3,7 +3,7 @@
  * N x N (psi = 0, 90/COUNT, ... degrees, as the script's tsbrdf lobes run),
  *   engine  the model's own evaluator on each pixel's two directions,
  *           tsb_eval(model, w_i, w_o), the public vector API;
- *   rows    the row evaluator the EXR writer calls (lobes.h, internal).
+ *   rows    the row evaluator the EXR writer calls (exr_pixels.h, internal).
  * Both in parallel over the lobes with OpenMP, timed with a monotonic clock
  * around the loop only; prints one line per (kind, threads, repeat):
  *     KIND THREADS SECONDS EVALS VALID
@@ -13,7 +13,7 @@
  *
  *   lobes_engine [--size N] [--count K] [--threads-list 1,2] [--repeat R]
  */
-#include "lobes.h"
+#include "exr_pixels.h"
 
 #include "tsbrdf.h"
 

@@ -8,14 +8,14 @@ function(tsb_fuzz name)
   target_compile_options(${name} PRIVATE ${TSB_WARNINGS} -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
-  target_link_libraries(${name} PRIVATE tsbrdf_static m)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/tool)
+  target_link_libraries(${name} PRIVATE tsbrdf_internal m)
 endfunction()
 
 tsb_fuzz(fuzz_merl_read)
 tsb_fuzz(fuzz_info)
-tsb_fuzz(fuzz_numbers ${PROJECT_SOURCE_DIR}/src/cli/numbers.c
-  ${PROJECT_SOURCE_DIR}/src/cli/diag.c)
+tsb_fuzz(fuzz_numbers ${PROJECT_SOURCE_DIR}/src/tool/numbers.c
+  ${PROJECT_SOURCE_DIR}/src/tool/diag.c)
 
 # Makes the EXR seeds of corpus/info (see exr_seeds.c).
 add_executable(exr_seeds exr_seeds.c)

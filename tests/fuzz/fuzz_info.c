@@ -10,6 +10,7 @@
 #include "fuzz.h"
 
 #include <tsbrdf.h>
+#include "inspect.h"
 
 #include <string.h>
 

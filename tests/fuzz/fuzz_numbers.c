@@ -1,4 +1,4 @@
-/* fuzz_numbers.c - the program's number and list parsing (src/cli/numbers.c)
+/* fuzz_numbers.c - the program's number and list parsing (src/tool/numbers.c)
  * on any text. An input is three bytes of settings, then texts separated by
  * NUL bytes (as argv strings are), each given to all five parsers:
  *   byte 0  the bound of the real values (CLI_ANY, CLI_NONNEG, CLI_POSITIVE);

@@ -1,0 +1,69 @@
+/* core.h - what the model's files share, and what the writers call per
+ * sample (internal: shared with src/io, the program and the tests, never
+ * installed), so that no writer repeats the model's logic. */
+#ifndef TSB_CORE_H
+#define TSB_CORE_H
+
+#include "tsbrdf.h"
+#include "real.h"
+
+#include <float.h>
+
+#define TSB_PI 3.14159265358979323846264338327950288
+#define TSB_DEG (TSB_PI / 180.0)   /* radians per degree */
+
+#ifndef TSB_REAL_LD
+/* 8-point Gauss-Legendre rule on [-1, 1]: nodes +-tsb_gl8_x[i] with
+ * weights tsb_gl8_w[i] (facets.c). */
+extern const double tsb_gl8_x[4], tsb_gl8_w[4];
+
+/* Fills a pair from s = w_i + w_o, d = w_o - w_i and the two cosines
+ * (pair.c). */
+void tsb_pair_finish(const double s[3], const double d[3], double cos_i,
+                     double cos_o, tsb_pair *p);
+
+/* q = G / (cos psi cos th) along the vector path (masking.c explains it),
+ * the one computation of q for every caller: from the smaller and larger
+ * of cos psi, cos th and m = 2 cos(alpha) / cos(psi'), G = min(1, m lo), so
+ * q = 1 / (lo hi) if m lo >= 1, else m / hi. With masking off q = 1 /
+ * (lo hi), with no finite value at lo = 0 (*divergent = 1, result 0).
+ * Inline: the bakers call it per cell. */
+static inline double tsb_q_of(double lo, double hi, double m, int masking,
+                              int *divergent)
+{
+    *divergent = 0;
+    if (!masking) {
+        double q = lo > 0.0 ? 1.0 / lo / hi : 0.0;
+        if (!(lo > 0.0) || !(q <= DBL_MAX)) {
+            *divergent = 1;
+            return 0.0;
+        }
+        return q;
+    }
+    return (m * lo >= 1.0 ? 1.0 / lo : m) / hi;
+}
+
+/* model.c: */
+/* TSB_OK if m is one tsb_model_init() made, else TSB_ERR_RANGE: the
+ * bakers index channels by fresnel_src, so a stray value would read out of
+ * bounds. */
+tsb_status tsb_model_check(const tsb_model *m);
+
+/* q of a pair (tsb_q_of), after the masking effect. 0 below the horizon.
+ * Sets *divergent (if not NULL) to 1 when masking is off and a direction is
+ * grazing, where there is no finite value (the result is then 0). */
+double tsb_model_q(const tsb_model *m, const tsb_pair *p, int *divergent);
+
+/* F for channel ch at facet angle cos psi', or 1 with fresnel off. */
+double tsb_model_fresnel(const tsb_model *m, int ch, double cos_d);
+
+/* F for all channels, each distinct (n, k) evaluated once. */
+void tsb_model_fresnel3(const tsb_model *m, double cos_d,
+                        double F[TSB_CHANNELS]);
+
+/* rho = rho_d + s F D q per channel, the diffuse term only when on. */
+void tsb_model_combine(const tsb_model *m, const double F[TSB_CHANNELS],
+                       double D, double q, double rho[TSB_CHANNELS]);
+#endif /* !TSB_REAL_LD */
+
+#endif

@@ -33,7 +33,11 @@
  *   - Below the horizon (cos psi <= 0 or cos th < 0) rho is exactly 0. At
  *     th = 90 deg exactly (with psi < 90 deg) rho is the finite limit of
  *     eq. (22) (G / cos th -> 2 cos(alpha) / cos(psi')). rho is never NaN,
- *     never infinite and never negative. Because psi = 90 deg is below the
+ *     never infinite and never negative: where the exact value exceeds
+ *     the largest double (both cosines below ~1e-154, reachable only with
+ *     vectors), a channel holds DBL_MAX and the evaluators return
+ *     TSB_ERR_OVERFLOW. With subnormal cosines the pair itself carries
+ *     fewer digits (relative error ~ 4.9e-324 / cos). Because psi = 90 deg is below the
  *     horizon but th = 90 deg is not, reciprocity rho(w_i, w_o) =
  *     rho(w_o, w_i) holds everywhere except on that exact boundary.
  *   - Colour: three channels R, G, B, each with its own complex index
@@ -90,9 +94,10 @@ typedef enum tsb_status {
     TSB_ERR_DIVERGENT = 7,    /* the value has no finite limit (masking off, grazing) */
     TSB_ERR_UNKNOWN = 8,      /* no such preset or name */
     TSB_ERR_EXR = 9,          /* the OpenEXR library reported an error */
-    TSB_ERR_DIRECTION = 10    /* a direction vector is zero or not finite */
+    TSB_ERR_DIRECTION = 10,   /* a direction vector is zero or not finite */
+    TSB_ERR_OVERFLOW = 11     /* rho exceeds the largest double: DBL_MAX returned */
 } tsb_status;
-#define TSB_STATUS_COUNT 11
+#define TSB_STATUS_COUNT 12
 
 /* A one-line, static description of a status; never NULL, also for values
  * outside the enum ("unknown status"). */
@@ -324,7 +329,9 @@ typedef struct tsb_terms {
 /* rho for a prepared pair; the kernel behind every other evaluator.
  * 0 for a pair below the horizon. TSB_ERR_DIVERGENT (rho set to 0) when
  * masking is off and a direction is exactly grazing, where the
- * Pokrowski-Schulz form has no finite value. */
+ * Pokrowski-Schulz form has no finite value. TSB_ERR_OVERFLOW (DBL_MAX in
+ * the channels concerned) where the exact value exceeds the largest
+ * double. */
 TSB_API tsb_status tsb_eval_pair(const tsb_model *model, const tsb_pair *pair,
                          double rho[TSB_CHANNELS]);
 

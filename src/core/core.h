@@ -27,21 +27,25 @@ void tsb_pair_finish(const double s[3], const double d[3], double cos_i,
  * of cos psi, cos th and m = 2 cos(alpha) / cos(psi'), G = min(1, m lo), so
  * q = 1 / (lo hi) if m lo >= 1, else m / hi. With masking off q = 1 /
  * (lo hi), with no finite value at lo = 0 (*divergent = 1, result 0).
- * Inline: the bakers call it per cell. */
+ * Where both cosines are below ~1e-154 q exceeds the range of a double and
+ * is +inf: tsb_log_q gives its logarithm, and the model's product D q
+ * handles it (model.c). Inline: the bakers call it per cell. */
 static inline double tsb_q_of(double lo, double hi, double m, int masking,
                               int *divergent)
 {
     *divergent = 0;
     if (!masking) {
-        double q = lo > 0.0 ? 1.0 / lo / hi : 0.0;
-        if (!(lo > 0.0) || !(q <= DBL_MAX)) {
+        if (!(lo > 0.0)) {
             *divergent = 1;
             return 0.0;
         }
-        return q;
+        return 1.0 / lo / hi;
     }
     return (m * lo >= 1.0 ? 1.0 / lo : m) / hi;
 }
+
+/* log q for the same arguments (lo > 0), finite where q itself overflows. */
+double tsb_log_q(double lo, double hi, double m, int masking);
 
 /* model.c: */
 /* TSB_OK if m is one tsb_model_init() made, else TSB_ERR_RANGE: the
@@ -61,9 +65,11 @@ double tsb_model_fresnel(const tsb_model *m, int ch, double cos_d);
 void tsb_model_fresnel3(const tsb_model *m, double cos_d,
                         double F[TSB_CHANNELS]);
 
-/* rho = rho_d + s F D q per channel, the diffuse term only when on. */
-void tsb_model_combine(const tsb_model *m, const double F[TSB_CHANNELS],
-                       double D, double q, double rho[TSB_CHANNELS]);
+/* rho = rho_d + s F D q per channel, the diffuse term only when on. A
+ * channel whose value exceeds the largest double (D q = +inf included)
+ * holds DBL_MAX, and the function returns 1; else 0. */
+int tsb_model_combine(const tsb_model *m, const double F[TSB_CHANNELS],
+                      double D, double q, double rho[TSB_CHANNELS]);
 #endif /* !TSB_REAL_LD */
 
 #endif

@@ -83,15 +83,32 @@ void tsb_model_fresnel3(const tsb_model *m, double cos_d,
     }
 }
 
-void tsb_model_combine(const tsb_model *m, const double F[TSB_CHANNELS],
-                       double D, double q, double rho[TSB_CHANNELS])
+int tsb_model_combine(const tsb_model *m, const double F[TSB_CHANNELS],
+                      double D, double q, double rho[TSB_CHANNELS])
 {
-    int diffuse = (m->mat.effects & TSB_EFFECT_DIFFUSE) != 0;
-    for (int c = 0; c < TSB_CHANNELS; ++c)
+    int diffuse = (m->mat.effects & TSB_EFFECT_DIFFUSE) != 0, over = 0;
+    double dq = D * q;
+    for (int c = 0; c < TSB_CHANNELS; ++c) {
+        double sf = m->mat.s[c] * F[c];
         /* D q first: D may be near the bottom of the range (1e-307 at
          * c alpha = 26.6) while q is large near grazing; F D alone could
          * underflow to a subnormal and lose the digits of a normal rho */
-        rho[c] = (diffuse ? m->mat.rho_d[c] : 0.0) + m->mat.s[c] * F[c] * (D * q);
+        double v = (diffuse ? m->mat.rho_d[c] : 0.0) + sf * dq;
+        /* beyond the range (D q = inf with s F > 0, or the sum): the
+         * largest double, said by the status (TSB_ERR_OVERFLOW) */
+        if (!(v <= DBL_MAX) || (sf > 0.0 && !(dq <= DBL_MAX))) {
+            v = DBL_MAX;
+            over = 1;
+        }
+        rho[c] = v;
+    }
+    return over;
+}
+
+double tsb_log_q(double lo, double hi, double m, int masking)
+{
+    if (masking && m * lo < 1.0) return log(m) - log(hi);
+    return -log(lo) - log(hi);
 }
 
 /* q along the paper path, from eq. (14) angles and Table I:
@@ -108,12 +125,23 @@ static double paper_q(const tsb_model *m, double psi, double theta,
 
 /* D q of eq. (12), in range: where D itself is subnormal (c alpha > 26.6
  * degrees) but q is large (directions within ~1e-6 deg of the horizon) the
- * product is a normal number that D alone cannot carry the digits of. */
-static double d_times_q(double c_per_deg, double alpha_deg, double D, double q)
+ * product is a normal number that D alone cannot carry the digits of; and
+ * where q overflows (both cosines below ~1e-154) the product may still be
+ * an ordinary number, or +inf, which tsb_model_combine turns into DBL_MAX
+ * and TSB_ERR_OVERFLOW. Both through log q. */
+static double d_times_q(const tsb_model *m, const tsb_pair *p, double D, double q)
 {
-    if (D >= DBL_MIN || !(q > 1.0)) return D * q;
-    double t = c_per_deg * alpha_deg;
-    return exp(log(q) - t * t);
+    if (q <= DBL_MAX && (D >= DBL_MIN || !(q > 1.0))) return D * q;
+    double t = m->mat.c * p->alpha_deg, lq;
+    if (q <= DBL_MAX) {
+        lq = log(q);
+    } else {
+        double lo = p->cos_i < p->cos_o ? p->cos_i : p->cos_o;
+        double hi = p->cos_i < p->cos_o ? p->cos_o : p->cos_i;
+        lq = tsb_log_q(lo, hi, 2.0 * p->cos_h / p->cos_d,
+                       (m->mat.effects & TSB_EFFECT_MASKING) != 0);
+    }
+    return exp(lq - t * t);
 }
 
 /* Everything after the pair: the terms and their sum. */
@@ -129,8 +157,9 @@ static tsb_status eval_terms(const tsb_model *m, const tsb_pair *p, double q,
     }
     tsb_model_fresnel3(m, p->cos_d, t->F);
     t->D = tsb_facet_D(m->mat.c, p->alpha_deg);
-    t->g_over_cos = q;
-    tsb_model_combine(m, t->F, d_times_q(m->mat.c, p->alpha_deg, t->D, q), 1.0, t->rho);
+    t->g_over_cos = q <= DBL_MAX ? q : DBL_MAX;
+    if (tsb_model_combine(m, t->F, d_times_q(m, p, t->D, q), 1.0, t->rho))
+        return TSB_ERR_OVERFLOW;
     return TSB_OK;
 }
 
@@ -156,7 +185,8 @@ tsb_status tsb_eval_pair(const tsb_model *model, const tsb_pair *pair,
     double F[TSB_CHANNELS];
     tsb_model_fresnel3(model, pair->cos_d, F);
     double D = tsb_facet_D(model->mat.c, pair->alpha_deg);
-    tsb_model_combine(model, F, d_times_q(model->mat.c, pair->alpha_deg, D, q), 1.0, rho);
+    if (tsb_model_combine(model, F, d_times_q(model, pair, D, q), 1.0, rho))
+        return TSB_ERR_OVERFLOW;
     return TSB_OK;
 }
 

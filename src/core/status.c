@@ -18,6 +18,8 @@ const char *tsb_strerror(tsb_status status)
     case TSB_ERR_UNKNOWN: return "unknown name";
     case TSB_ERR_EXR: return "the OpenEXR library reported an error";
     case TSB_ERR_DIRECTION: return "a direction vector is zero or not finite";
+    case TSB_ERR_OVERFLOW:
+        return "the reflectance exceeds the largest double here (both directions within ~1e-154 of grazing): the largest double is returned";
     }
     return "unknown status";
 }

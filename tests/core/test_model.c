@@ -5,6 +5,7 @@
 #include "independent.h"
 #include "tsbrdf.h"
 
+#include <float.h>
 #include <string.h>
 
 #define D2R (M_PI / 180.0)
@@ -296,6 +297,85 @@ static void model_checks_arguments(void **state)
     assert_int_equal(m.fresnel_src[1], 1);
 }
 
+/* Both directions grazing, cosines from 1e-100 down to the smallest
+ * subnormal: the exact rho (about s F D / cos^2 at the mirror) leaves the
+ * range of a double for cosines below ~1e-154. The library returns
+ * TSB_ERR_OVERFLOW with DBL_MAX in each channel whose exact value exceeds
+ * it, and the value to rounding in every other (also where a huge q meets a
+ * tiny D and the product is an ordinary number). Never inf or NaN. */
+static void overflow_is_clamped(void **state)
+{
+    (void)state;
+    const double cz[] = { 1e-100, 1e-150, 1e-155, 1e-160, 1e-200, 1e-250,
+                          1e-300, 1e-310, 4.9406564584124654e-324 };
+    const double phis[] = { 0.0, 1e-3, 60.0, 150.0, 179.999 };
+    const unsigned fx[] = { TSB_EFFECTS_ALL, TSB_EFFECT_FRESNEL | TSB_EFFECT_DIFFUSE,
+                            TSB_EFFECT_MASKING, 0u };
+    const double cs[] = { 0.05, 0.5 };
+    int overflowed = 0, finite_checked = 0;
+    for (size_t e = 0; e < sizeof fx / sizeof fx[0]; ++e)
+    for (size_t ci = 0; ci < 2; ++ci)
+    for (size_t i = 0; i < sizeof cz / sizeof cz[0]; ++i)
+    for (size_t j = 0; j < sizeof phis / sizeof phis[0]; ++j) {
+        tsb_material mat = rgb_material(fx[e]);
+        mat.c = cs[ci];
+        tsb_model m;
+        assert_int_equal(tsb_model_init(&m, &mat, TSB_PATH_VECTOR), TSB_OK);
+        long double ph = phis[j] * (REF_PI / 180.0L);
+        tsb_vec3 wi = { -1.0, 0.0, cz[i] };
+        tsb_vec3 wo = { (double)cosl(ph), (double)sinl(ph), cz[i] };
+        double rho[3];
+        tsb_status st = tsb_eval(&m, wi, wo, rho);
+        /* the exact value in long double (its range reaches 1e4932) */
+        long double z = cz[i];
+        long double sx = (long double)wo.x - 1.0L, sy = wo.y, sz = 2.0L * z;
+        long double dx = (long double)wo.x + 1.0L, dy = wo.y;
+        long double ls = sqrtl(sx * sx + sy * sy + sz * sz);
+        long double ld = sqrtl(dx * dx + dy * dy);
+        long double cos_h = sz / ls, cos_d = ls / sqrtl(ls * ls + ld * ld);
+        long double alpha = atan2l(sqrtl(sx * sx + sy * sy), sz) * (180.0L / REF_PI);
+        long double q = 1.0L / (z * z);
+        if (fx[e] & TSB_EFFECT_MASKING) {
+            long double g = 2.0L * cos_h * z / cos_d;
+            if (g < 1.0L) q *= g;
+        }
+        long double D = expl(-(mat.c * alpha) * (mat.c * alpha));
+        int any_over = 0;
+        for (int c = 0; c < 3; ++c) {
+            long double F = (fx[e] & TSB_EFFECT_FRESNEL)
+                                ? ref_fresnel(cos_d, mat.n[c], mat.k[c]) : 1.0L;
+            long double want = ((fx[e] & TSB_EFFECT_DIFFUSE) ? mat.rho_d[c] : 0.0L) +
+                               mat.s[c] * F * D * q;
+            assert_true(isfinite(rho[c]) && rho[c] >= 0.0);
+            if (want > DBL_MAX) {
+                any_over = 1;
+                assert_true(rho[c] == DBL_MAX);
+            } else {
+                /* a subnormal cosine has fewer significant bits (one at the
+                 * smallest): the half vector's z is subnormal too and rounds
+                 * to a multiple of the smallest subnormal, an error that q
+                 * (~ cos_h / cos) carries: about DBL_TRUE_MIN / cz */
+                long double tol = 1e-9L + 8.0L * 4.9406564584124654e-324L / cz[i];
+                long double err = fabsl(rho[c] - want);
+                if (!(err <= tol * want + 1e-300L)) {
+                    print_error("cz %g phi %g effects %u c %g ch %d: rho %.17g want %.17Lg\n",
+                                cz[i], phis[j], fx[e], mat.c, c, rho[c], want);
+                    fail();
+                }
+                ++finite_checked;
+            }
+        }
+        if (st != (any_over ? TSB_ERR_OVERFLOW : TSB_OK)) {
+            print_error("cz %g phi %g effects %u: status %d\n", cz[i], phis[j], fx[e], (int)st);
+            fail();
+        }
+        overflowed += any_over;
+    }
+    /* both outcomes must have happened, or the test proves nothing */
+    assert_true(overflowed > 10);
+    assert_true(finite_checked > 100);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -303,6 +383,7 @@ int main(void)
         cmocka_unit_test(reciprocity_and_symmetry),
         cmocka_unit_test(grazing_limit_exact),
         cmocka_unit_test(hard_cases),
+        cmocka_unit_test(overflow_is_clamped),
         cmocka_unit_test(effects_are_neutral_terms),
         cmocka_unit_test(effects_off_are_exact),
         cmocka_unit_test(ratio_is_eq23),

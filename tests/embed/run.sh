@@ -5,7 +5,8 @@
 # (tests/embed/CMakeLists.txt), and check that every build prints, byte for
 # byte, what the installed `tsbrdf eval` prints. Also checks that the
 # header, both libraries, the program, the pkg-config file, the CMake
-# package and the man pages are in place. Writes only under a temporary
+# package and the man pages are in place, and builds and runs the
+# README's embedding example (f). Writes only under a temporary
 # directory, which it removes.
 #
 #   sh run.sh BUILD_DIR [CC [PKG_CONFIG [CMAKE [CONFIG]]]]
@@ -66,13 +67,6 @@ for page in "$source_dir"/man/*.[13]; do
     cmp -s "$page" "$found" || fail "installed $name differs from man/$name"
 done
 
-# The README shows consumer.c verbatim, indented by four spaces: the lines
-# from its first line to the next unindented paragraph.
-awk '/^    \/\* consumer\.c - /{on = 1} on && /^[^ ]/ {exit} on' \
-    "$source_dir/README.md" | sed 's/^    //' >"$tmp/readme.c"
-{ cat "$here/consumer.c"; echo; } | cmp -s - "$tmp/readme.c" ||
-    fail "README.md's copy of tests/embed/consumer.c differs from the file"
-
 if command -v readelf >/dev/null 2>&1; then
     needs_libtsbrdf() { readelf -d "$1" | grep -q 'NEEDED.*libtsbrdf'; }
 else
@@ -100,6 +94,31 @@ quiet "$cc" -std=c99 -Wall -Wextra -pedantic -Werror -o "$tmp/consumer_pc" \
 # shellcheck disable=SC2086
 quiet "$cc" -std=c99 -Wall -Wextra -pedantic -Werror -o "$tmp/consumer_pc_static" \
     "$here/consumer.c" $cflags $static_libs
+# (f) The README's embedding example, from its first line to the closing
+# brace of main (indented by four spaces there), built like consumer.c
+# with pkg-config, shared and static: each must print the line the README
+# shows after it, and that line must be what the installed `tsbrdf eval`
+# prints.
+awk '/^    \/\* gold\.c - /{on = 1} on {print} on && /^    }$/ {exit}' \
+    "$source_dir/README.md" | sed 's/^    //' >"$tmp/gold.c"
+[ -s "$tmp/gold.c" ] || fail "README.md has no embedding example (gold.c)"
+readme_says=$(sed -n '/^    \$ cc -o gold gold\.c/{n;s/^    //;p;q}' "$source_dir/README.md")
+"$prefix/bin/tsbrdf" eval --material gold 30 30 0 >"$tmp/expected" ||
+    fail "installed tsbrdf eval --material gold 30 30 0 failed"
+[ "$readme_says" = "$(cat "$tmp/expected")" ] ||
+    fail "README.md says gold.c prints '$readme_says', tsbrdf eval prints '$(cat "$tmp/expected")'"
+# shellcheck disable=SC2086
+quiet "$cc" -std=c99 -Wall -Wextra -pedantic -Werror -o "$tmp/gold" \
+    "$tmp/gold.c" $cflags $libs -Wl,-rpath,"$libdir"
+# shellcheck disable=SC2086
+quiet "$cc" -std=c99 -Wall -Wextra -pedantic -Werror -o "$tmp/gold_static" \
+    "$tmp/gold.c" $cflags $static_libs
+for exe in gold gold_static; do
+    "$tmp/$exe" >"$tmp/got" || fail "README.md's gold.c ($exe) failed"
+    cmp -s "$tmp/expected" "$tmp/got" ||
+        fail "README.md's gold.c ($exe) printed '$(cat "$tmp/got")', tsbrdf eval printed '$(cat "$tmp/expected")'"
+done
+
 needs_libtsbrdf "$tmp/consumer_pc" yes ||
     fail "consumer built with pkg-config --libs does not use libtsbrdf.so"
 needs_libtsbrdf "$tmp/consumer_pc_static" no &&

@@ -29,7 +29,7 @@
 # subprocess.run(); the numpy script also reports its own compute time.
 # Medians over the rounds are printed, with the ratios the issue asks for,
 # then the C table is cross-checked against the numpy table
-# (compare_tables.py) and a markdown table is printed for the README.
+# (compare_tables.py) and a markdown table is printed for docs/performance.md.
 #
 # This is a measurement: it asserts nothing about speed and no test runs
 # it. It exits nonzero only if a command fails or the tables disagree.

@@ -1,12 +1,12 @@
 /* svg.c - the line-plot writer (see svg.h). */
 #include "svg.h"
 
+#include "io.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 /* The page, in SVG user units (pixels): the plot area and, to its right,
  * the legend. */
@@ -711,80 +711,49 @@ int svg_plot_write(const svg_plot *p, FILE *out)
 /* The file.                                                           */
 /* ------------------------------------------------------------------ */
 
-static int fail_why(char *why, size_t len, const char *what,
-                    const char *name, int errnum)
-{
-    if (why && len)
-        snprintf(why, len, "cannot %s '%s': %s", what, name,
-                 strerror(errnum));
-    return -1;
-}
-
+/* The file goes through the io layer's atomic writer (atomic_file.h), the
+ * project's only temp+rename writer: a temporary beside path, renamed over
+ * it once complete and removed on any failure, and a target that is not a
+ * regular file refused. Like every other output it is not fsynced (see
+ * tsb_safe_commit: the rename makes the file appear whole or not at all to
+ * every process, which is what svg.h promises; durability across a power
+ * failure is the file system's). No signal handler knows the temporary:
+ * signals only set a flag (signals.c), and a write they interrupt fails
+ * here, which removes it. */
 int svg_plot_save(const svg_plot *p, const char *path, char *why,
                   size_t why_len)
 {
-    static const char suffix[] = ".tmp.XXXXXX";
-    struct stat st;
-    char *temp;
-    mode_t mask;
-    FILE *out;
-    int fd, e;
+    tsb_safe_file f;
+    tsb_diag diag;
+    tsb_status st;
 
     if (why && why_len)
         why[0] = '\0';
-    /* Renaming over a directory or a device would replace the node: only
-     * a regular file, or nothing, may be replaced. */
-    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
-        if (S_ISDIR(st.st_mode))
-            return fail_why(why, why_len, "replace", path, EISDIR);
-        if (why && why_len)
-            snprintf(why, why_len, "cannot replace '%s': not a regular file",
-                     path);
-        return -1;
+    diag.message[0] = '\0';
+    st = tsb_safe_open(&f, path, &diag);
+    if (st == TSB_OK) {
+        errno = 0;
+        if (svg_plot_write(p, f.fp) != 0) {
+            char text[128];
+            int e = errno ? errno : EIO;
+            tsb_safe_abort(&f);
+            tsb_diag_set(&diag, "cannot write '%s': %s", path,
+                         tsb_errno_text(e, text, sizeof text));
+            st = TSB_ERR_IO;
+        } else {
+            st = tsb_safe_commit(&f, &diag);
+        }
     }
-    temp = malloc(strlen(path) + sizeof suffix);
-    if (!temp)
-        return fail_why(why, why_len, "write", path, ENOMEM);
-    strcpy(temp, path);
-    strcat(temp, suffix);
-    fd = mkstemp(temp);
-    if (fd < 0) {
-        e = errno;
-        fail_why(why, why_len, "create", temp, e);
-        free(temp);
-        return -1;
+    if (st == TSB_OK)
+        return 0;
+    if (why && why_len) {
+        char text[128];
+        if (diag.message[0])
+            snprintf(why, why_len, "%s", diag.message);
+        else /* memory (or a NULL path): the writer says nothing */
+            snprintf(why, why_len, "cannot write '%s': %s",
+                     path ? path : "(null)",
+                     tsb_errno_text(ENOMEM, text, sizeof text));
     }
-    /* mkstemp makes the file 0600; give it the mode fopen would. The
-     * program has one thread here, so reading the umask by setting it
-     * back races with nothing. */
-    mask = umask(022);
-    umask(mask);
-    if (fchmod(fd, 0644 & ~mask) != 0 || !(out = fdopen(fd, "w"))) {
-        e = errno;
-        close(fd);
-        goto fail;
-    }
-    if (svg_plot_write(p, out) != 0 || fsync(fileno(out)) != 0) {
-        e = errno ? errno : EIO;
-        fclose(out);
-        goto fail;
-    }
-    if (fclose(out) != 0) {
-        e = errno;
-        goto fail;
-    }
-    if (rename(temp, path) != 0) {
-        e = errno;
-        unlink(temp);
-        fail_why(why, why_len, "rename to", path, e);
-        free(temp);
-        return -1;
-    }
-    free(temp);
-    return 0;
-fail:
-    unlink(temp);
-    fail_why(why, why_len, "write", temp, e);
-    free(temp);
     return -1;
 }

@@ -68,34 +68,7 @@ static float to_float(double v)
     return (float)v;
 }
 
-/* Rounds a nonnegative q < 2^53 to the nearest integer, ties to even,
- * whatever the floating-point rounding mode. */
-static double round_even(double q)
-{
-    double f = floor(q), r = q - f; /* both exact */
-    if (r > 0.5 || (r == 0.5 && fmod(f, 2.0) != 0.0)) f += 1.0;
-    return f;
-}
-
-/* A double as the nearest IEEE binary16 (ties to even), in one rounding
- * (converting through float would round twice): +-inf from 65520 up, the
- * subnormals below 2^-14, NaN as the quiet NaN. */
-static uint16_t to_half(double v)
-{
-    uint16_t sign = signbit(v) ? 0x8000u : 0u;
-    double a = fabs(v);
-    if (isnan(v)) return 0x7e00u;
-    if (a >= 65520.0) return (uint16_t)(sign | 0x7c00u);
-    if (a < 0x1p-14) /* subnormal: units of 2^-24, exact scaling */
-        return (uint16_t)(sign | (uint16_t)round_even(a * 0x1p24));
-    int e;
-    double m = frexp(a, &e);            /* a = m 2^e, m in [0.5, 1) */
-    double q = (2.0 * m - 1.0) * 1024.0; /* mantissa bits, exact    */
-    /* A carry out of the mantissa (q rounds to 1024) moves into the
-     * exponent field, which is the next binade: still right. */
-    unsigned bits = (unsigned)(e - 1 + 15) << 10;
-    return (uint16_t)(sign | (bits + (unsigned)round_even(q)));
-}
+/* Halves: tsb_half_from_double (numbers.c). */
 
 /* ------------------------------------------------------------------ */
 /* The job.                                                            */
@@ -278,29 +251,9 @@ static const char slice_param[] =
     "h = (sin theta_h, 0, cos theta_h), w_i = R_y(theta_h) (sin theta_d "
     "cos phi_d, sin theta_d sin phi_d, cos theta_d), w_o = 2 (w_i . h) h - w_i";
 
-/* Text in the file does not depend on the locale of the program that
- * writes it: printf's decimal comma (LC_NUMERIC) becomes a point. %g
- * writes no other comma. */
-static void point_decimal(char *text)
-{
-    for (; *text; ++text)
-        if (*text == ',') *text = '.';
-}
-
-/* v as the shortest of %.15g, %.16g, %.17g that reads back as v, with a
- * decimal point. */
-static void format_number(double v, char *buf, size_t len)
-{
-    for (int digits = 15; digits <= 17; ++digits) {
-        snprintf(buf, len, "%.*g", digits, v);
-        if (strtod(buf, NULL) == v) break;
-    }
-    point_decimal(buf);
-}
-
 /* "R,G,B" of a per-channel parameter, each value the shortest decimal
- * that reads back as the same double (format_number), so nothing is lost and
- * every EXR tool shows it (exrheader prints no v3d values). */
+ * that reads back as the same double (tsb_format_double), so nothing is
+ * lost and every EXR tool shows it (exrheader prints no v3d values). */
 static exr_result_t set_rgb(exr_context_t c, int part, const char *name,
                             const double v[TSB_CHANNELS])
 {
@@ -308,7 +261,8 @@ static exr_result_t set_rgb(exr_context_t c, int part, const char *name,
     size_t used = 0;
     for (int ch = 0; ch < TSB_CHANNELS; ++ch) {
         if (ch > 0) text[used++] = ',';
-        format_number(v[ch], text + used, sizeof text - used);
+        tsb_format_double(v[ch], TSB_NUMBER_ATTRIBUTE, text + used,
+                          sizeof text - used);
         used += strlen(text + used);
     }
     return exr_attr_set_string(c, part, name, text);
@@ -356,7 +310,7 @@ static tsb_status set_attributes(exr_job *job, int part)
 static void part_name(const tsb_image *im, char *buf, size_t len)
 {
     snprintf(buf, len, "%s_%g", im->slice ? "phid" : "psi", im->angle_deg);
-    point_decimal(buf);
+    tsb_point_decimal(buf);
 }
 
 static tsb_status define_parts(exr_job *job)
@@ -464,7 +418,7 @@ static void eval_rows(const exr_job *job, worker *w, int part, int y0, int n)
             if (job->half) {
                 uint16_t *out = (uint16_t *)(void *)plane + at;
                 for (size_t x = 0; x < width; ++x)
-                    out[x] = to_half(w->row[4 * x + (size_t)c]);
+                    out[x] = tsb_half_from_double(w->row[4 * x + (size_t)c]);
             } else {
                 float *out = (float *)(void *)plane + at;
                 for (size_t x = 0; x < width; ++x)
@@ -839,7 +793,7 @@ static tsb_status make_images(const double *angles, int count, int slice,
     int height = slice && o->height ? o->height : width;
     for (int i = 0; i < count; ++i) {
         char a[32], b[32], name[64];
-        format_number(angles[i], a, sizeof a);
+        tsb_format_double(angles[i], TSB_NUMBER_ATTRIBUTE, a, sizeof a);
         tsb_status st = slice ? tsb_image_slice(&images[i], angles[i], width,
                                                 height, o->square_theta_h)
                               : tsb_image_lobe(&images[i], angles[i], width);
@@ -852,7 +806,7 @@ static tsb_status make_images(const double *angles, int count, int slice,
         for (int j = 0; j < i; ++j) {
             char other[64];
             part_name(&images[j], other, sizeof other);
-            format_number(angles[j], b, sizeof b);
+            tsb_format_double(angles[j], TSB_NUMBER_ATTRIBUTE, b, sizeof b);
             if (images[j].angle_deg == images[i].angle_deg) {
                 if (strcmp(a, b) == 0)
                     tsb_diag_set(diag, "%s is given twice", a);

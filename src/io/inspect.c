@@ -116,27 +116,8 @@ static void copy_name(char *dst, size_t cap, const char *src)
 static void tb_number(text_buf *t, double v, int is_float)
 {
     char buf[40];
-    if (isnan(v)) {
-        tb_puts(t, "nan");
-        return;
-    }
-    if (isinf(v)) {
-        tb_puts(t, v < 0 ? "-inf" : "inf");
-        return;
-    }
-    int prec;
-    for (prec = 1; prec < 17; ++prec) {
-        snprintf(buf, sizeof buf, "%.*g", prec, v);
-        if (is_float ? strtof(buf, NULL) == (float)v : strtod(buf, NULL) == v)
-            break;
-    }
-    if (prec == 17) snprintf(buf, sizeof buf, "%.17g", v);
-    /* %g writes 3600 as "3.6e+03" at 2 digits: whole numbers of up to 7
-     * (float) or 15 digits are written out. */
-    const char *e = strchr(buf, 'e');
-    int x = e ? atoi(e + 1) : 0;
-    if (e && x >= prec && x < (is_float ? 7 : 15))
-        snprintf(buf, sizeof buf, "%.*g", x + 1, v);
+    tsb_format_double(v, is_float ? TSB_NUMBER_FLOAT : TSB_NUMBER_SHORTEST,
+                      buf, sizeof buf);
     tb_puts(t, buf);
 }
 
@@ -408,33 +389,6 @@ static void stats_end(tsb_info_channel *c)
     if (c->count == c->nonfinite) c->min = c->max = 0.0;
 }
 
-/* IEEE 754 binary16 to binary32, exactly (every half is a float): NaN
- * payloads and the sign of zero are kept, subnormals normalized. */
-static float half_to_float(uint16_t h)
-{
-    uint32_t sign = (uint32_t)(h & 0x8000u) << 16;
-    uint32_t exp = (h >> 10) & 0x1fu, mant = h & 0x3ffu, bits;
-    if (exp == 0x1f) {
-        bits = sign | 0x7f800000u | (mant << 13);
-    } else if (exp != 0) {
-        bits = sign | ((exp + 112u) << 23) | (mant << 13);
-    } else if (mant == 0) {
-        bits = sign;
-    } else {
-        /* mant * 2^-24 = 1.f * 2^(-14 - s) once shifted left s times so
-         * that bit 10 is set. */
-        uint32_t s = 0;
-        while (!(mant & 0x400u)) {
-            mant <<= 1;
-            ++s;
-        }
-        bits = sign | ((113u - s) << 23) | ((mant & 0x3ffu) << 13);
-    }
-    float f;
-    memcpy(&f, &bits, sizeof f);
-    return f;
-}
-
 /* Adds n values of an EXR pixel type, in the host order the decoder gave. */
 static void stats_add_pixels(tsb_info_channel *c, int type,
                              const unsigned char *p, size_t n)
@@ -444,7 +398,7 @@ static void stats_add_pixels(tsb_info_channel *c, int type,
         if (type == EXR_PIXEL_HALF) {
             uint16_t h;
             memcpy(&h, p + 2 * i, 2);
-            v = half_to_float(h);
+            v = tsb_half_to_float(h);
         } else if (type == EXR_PIXEL_FLOAT) {
             float f;
             memcpy(&f, p + 4 * i, 4);

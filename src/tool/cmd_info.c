@@ -6,6 +6,7 @@
 
 #include <tsbrdf.h>
 #include "inspect.h"
+#include "io.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -59,18 +60,8 @@ static const char *value_text(double v, const char *type, char *buf,
         snprintf(buf, len, "%.0f", v);
         return buf;
     }
-    int prec;
-    for (prec = 1; prec < 17; ++prec) {
-        snprintf(buf, len, "%.*g", prec, v);
-        if (is_float ? strtof(buf, NULL) == (float)v : strtod(buf, NULL) == v)
-            break;
-    }
-    if (prec == 17) snprintf(buf, len, "%.17g", v);
-    /* Whole numbers as 3600, not "3.6e+03". */
-    const char *e = strchr(buf, 'e');
-    int x = e ? atoi(e + 1) : 0;
-    if (e && x >= prec && x < (is_float ? 7 : 15))
-        snprintf(buf, len, "%.*g", x + 1, v);
+    tsb_format_double(v, is_float ? TSB_NUMBER_FLOAT : TSB_NUMBER_SHORTEST,
+                      buf, len);
     return buf;
 }
 

@@ -27,7 +27,7 @@
 #define CHECK_EVERY 4096 /* points between two looks at the signal flag */
 
 /* The lobes' incidence angles: tsbrdf lobes' default (the paper's Fig. 2). */
-extern const double lobe_psi[BENCH_LOBE_PSI_COUNT];
+extern const double bench_lobe_psi[BENCH_LOBE_PSI_COUNT];
 
 typedef struct rng {
     uint64_t s;
@@ -87,65 +87,58 @@ typedef struct merl_bin {
 } merl_bin;
 
 
-double now(void);
-int cmp_double(const void *a, const void *b);
-double median(double *v, int n);
-uint64_t rng_u64(rng *r);
-double rng_unit(rng *r);
-tsb_vec3 rng_hemisphere(rng *r);
-void err_add(err_acc *e, double value, long double ref);
-bench_row *add_row(bench *b, const char *task, const char *setting);
-void set_errors(bench_row *r, const err_acc *e);
-void advance(bench *b, int n);
-void flush_rows(bench *b);
-void put_row(bench *b, const char *task, const char *setting,
-                    double seconds, long long bytes, const err_acc *e);
-int failed(const bench *b, const char *what, tsb_status st,
-                  const tsb_diag *diag);
-int stopped(void);
-long long file_bytes(const char *path);
-int make_dir(bench *b);
-int remove_dir(bench *b);
-paper_pair *draw_pairs(long count, tsb_vec3 *wi, tsb_vec3 *wo,
-                              long nvec);
-int time_path(bench *b, const paper_pair *p, long n, int rho,
-                     const tsb_model *m, tsb_path path, double *per_million);
-int task_paths(bench *b, const paper_pair *p, int rho);
-int time_bake(bench *b, const tsb_model *m, int threads, int n,
-                     double *table, double *seconds);
-int write_table(bench *b, const double *table, double *seconds,
-                       long long *bytes);
-int bin_means(bench *b, merl_bin *bins);
-void std_coords(tsb_vec3 w, double *theta, double *phi);
-void lookup_errors(const bench *b, const double *table,
-                          const tsb_vec3 *wi, const tsb_vec3 *wo,
-                          err_acc *e);
-void binmean_errors(const bench *b, const double *table,
-                           const merl_bin *bins, err_acc *e);
-void setting_ss(char *buf, size_t len, int n);
-int task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo);
-double as_float(double x);
-double as_half(double x);
-int lobe_image(const tsb_model *m, double psi, int size,
-                      double (*store)(double), double *img);
-int lobe_errors(bench *b, int size, double (*store)(double),
-                       err_acc *e);
-int lobes_measure(bench *b, const tsb_model *m, int size,
-                         tsb_exr_pixel pixel, tsb_exr_compression compression,
-                         double *seconds, long long *bytes);
-int lobes_row(bench *b, const char *task, const char *setting,
-                     int size, tsb_exr_pixel pixel,
-                     tsb_exr_compression compression,
-                     double (*store)(double));
-int task_lobes(bench *b);
-int task_albedo(bench *b);
-int effects_model(bench *b, int which, tsb_model *m);
-int task_effects_merl(bench *b);
-int task_effects_lobes(bench *b);
-void put_wrapped(const char *head, const char *text);
-int has_task(const bench *b, const char *task);
-void put_references(const bench *b);
-int write_plot(bench *b, const char *material);
-int plot_target_ok(const char *cmd, const char *path);
+double bench_now(void);
+double bench_median(double *v, int n);
+uint64_t bench_rng_u64(rng *r);
+double bench_rng_unit(rng *r);
+tsb_vec3 bench_rng_hemisphere(rng *r);
+void bench_err_add(err_acc *e, double value, long double ref);
+void bench_set_errors(bench_row *r, const err_acc *e);
+void bench_advance(bench *b, int n);
+void bench_flush_rows(bench *b);
+void bench_put_row(bench *b, const char *task, const char *setting,
+                   double seconds, long long bytes, const err_acc *e);
+int bench_failed(const bench *b, const char *what, tsb_status st,
+                 const tsb_diag *diag);
+int bench_stopped(void);
+long long bench_file_bytes(const char *path);
+int bench_make_dir(bench *b);
+int bench_remove_dir(bench *b);
+paper_pair *bench_draw_pairs(long count, tsb_vec3 *wi, tsb_vec3 *wo,
+                             long nvec);
+int bench_task_paths(bench *b, const paper_pair *p, int rho);
+int bench_time_bake(bench *b, const tsb_model *m, int threads, int n,
+                    double *table, double *seconds);
+int bench_task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo);
+int bench_lobe_image(const tsb_model *m, double psi, int size,
+                     double (*store)(double), double *img);
+int bench_lobes_measure(bench *b, const tsb_model *m, int size,
+                        tsb_exr_pixel pixel, tsb_exr_compression compression,
+                        double *seconds, long long *bytes);
+int bench_task_lobes(bench *b);
+int bench_task_albedo(bench *b);
+int bench_task_effects_merl(bench *b);
+int bench_task_effects_lobes(bench *b);
+void bench_put_references(const bench *b);
+int bench_write_plot(bench *b, const char *material);
+int bench_plot_target_ok(const char *cmd, const char *path);
+
+/* The old names, for cmd_bench.c only until it calls the bench_ ones
+ * (it is being rewritten in another change; then delete this block).
+ * Function-like macros: only calls are renamed, and no symbol with a
+ * short name reaches the linker. */
+#define failed(b, what, st, diag) bench_failed(b, what, st, diag)
+#define draw_pairs(count, wi, wo, nvec) bench_draw_pairs(count, wi, wo, nvec)
+#define task_paths(b, p, rho) bench_task_paths(b, p, rho)
+#define task_merl(b, wi, wo) bench_task_merl(b, wi, wo)
+#define task_lobes(b) bench_task_lobes(b)
+#define task_albedo(b) bench_task_albedo(b)
+#define task_effects_merl(b) bench_task_effects_merl(b)
+#define task_effects_lobes(b) bench_task_effects_lobes(b)
+#define put_references(b) bench_put_references(b)
+#define write_plot(b, material) bench_write_plot(b, material)
+#define plot_target_ok(cmd, path) bench_plot_target_ok(cmd, path)
+#define make_dir(b) bench_make_dir(b)
+#define remove_dir(b) bench_remove_dir(b)
 
 #endif

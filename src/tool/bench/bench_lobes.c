@@ -2,6 +2,7 @@
 #include "bench.h"
 
 #include "args.h"
+#include "io.h"
 #include "numbers.h"
 #include "options.h"
 #include "signals.h"
@@ -16,7 +17,7 @@
 #include <time.h>
 #include <unistd.h>
 
-const double lobe_psi[BENCH_LOBE_PSI_COUNT] = {10.0, 45.0, 60.0, 75.0};
+const double bench_lobe_psi[BENCH_LOBE_PSI_COUNT] = {10.0, 45.0, 60.0, 75.0};
 
 /* ------------------------------------------------------------------ */
 /* Lobes.                                                              */
@@ -24,30 +25,27 @@ const double lobe_psi[BENCH_LOBE_PSI_COUNT] = {10.0, 45.0, 60.0, 75.0};
 
 /* What a file stores: a float, or a half (round to nearest even, 11
  * significant bits, subnormals below 2^-14, +-inf from 65520 on). */
-double as_float(double x)
+static double as_float(double x)
 {
     return (double)(float)x;
 }
 
-double as_half(double x)
+static double as_half(double x)
 {
-    double a = fabs(x);
-    int e;
-    if (!(a < 65520.0))
-        return a == a ? copysign(INFINITY, x) : x;
-    if (a < 0x1p-14)
-        return nearbyint(x * 0x1p24) * 0x1p-24;
-    frexp(a, &e);
-    return ldexp(nearbyint(ldexp(x, 11 - e)), e - 11);
+    /* A NaN stays as it came (the file's quiet NaN has lost its sign and
+     * payload, which no error below can tell apart anyway). */
+    if (isnan(x))
+        return x;
+    return (double)tsb_half_to_float(tsb_half_from_double(x));
 }
 
 /* The N x N image of one psi, rgba per pixel, RGB rounded by store. */
-int lobe_image(const tsb_model *m, double psi, int size,
-                      double (*store)(double), double *img)
+int bench_lobe_image(const tsb_model *m, double psi, int size,
+                     double (*store)(double), double *img)
 {
     int x, y, c;
     for (y = 0; y < size; y++) {
-        if (stopped())
+        if (bench_stopped())
             return -1;
         for (x = 0; x < size; x++) {
             double *px = img + 4 * ((size_t)y * size + x);
@@ -65,7 +63,7 @@ int lobe_image(const tsb_model *m, double psi, int size,
  * in the unit disk, redrawn until the 4 pixel centres around it are all
  * inside the image with A = 1; vs tsb_eval at h = (u, v, sqrt(1 - u^2 -
  * v^2)), w_o = 2 (w_i . h) h - w_i. */
-int lobe_errors(bench *b, int size, double (*store)(double),
+static int lobe_errors(bench *b, int size, double (*store)(double),
                        err_acc *e)
 {
     double *img = malloc(sizeof(double) * 4 * (size_t)size * (size_t)size);
@@ -73,20 +71,20 @@ int lobe_errors(bench *b, int size, double (*store)(double),
     int q, c;
 
     if (!img)
-        return failed(b, "lobes", TSB_ERR_NOMEM, NULL);
+        return bench_failed(b, "lobes", TSB_ERR_NOMEM, NULL);
     r.s = BENCH_SEED + 2u;
     for (q = 0; q < BENCH_LOBE_PSI_COUNT; q++) {
-        double sp = sin(lobe_psi[q] * M_PI / 180.0);
-        double cp = cos(lobe_psi[q] * M_PI / 180.0);
+        double sp = sin(bench_lobe_psi[q] * M_PI / 180.0);
+        double cp = cos(bench_lobe_psi[q] * M_PI / 180.0);
         long i;
-        if (lobe_image(&b->model, lobe_psi[q], size, store, img) != 0) {
+        if (bench_lobe_image(&b->model, bench_lobe_psi[q], size, store, img) != 0) {
             free(img);
-            return failed(b, "lobes", TSB_ERR_CANCELLED, NULL);
+            return bench_failed(b, "lobes", TSB_ERR_CANCELLED, NULL);
         }
         for (i = 0; i < b->plan->lobe_points; i++) {
             int tries;
             for (tries = 0; tries < 10000; tries++) {
-                double rad = sqrt(rng_unit(&r)), ang = 2.0 * M_PI * rng_unit(&r);
+                double rad = sqrt(bench_rng_unit(&r)), ang = 2.0 * M_PI * bench_rng_unit(&r);
                 double u = rad * cos(ang), v = rad * sin(ang);
                 double fx = (u + 1.0) * size / 2.0 - 0.5;
                 double fy = (1.0 - v) * size / 2.0 - 0.5;
@@ -115,7 +113,7 @@ int lobe_errors(bench *b, int size, double (*store)(double),
                 wo.z = 2.0 * cd * h.z - wi.z;
                 if (tsb_eval(&b->model, wi, wo, rho) == TSB_OK)
                     for (c = 0; c < TSB_CHANNELS; c++)
-                        err_add(e,
+                        bench_err_add(e,
                                 (1 - ty) * ((1 - tx) * p00[c] + tx * p10[c]) +
                                     ty * ((1 - tx) * p01[c] + tx * p11[c]),
                                 rho[c]);
@@ -129,9 +127,9 @@ int lobe_errors(bench *b, int size, double (*store)(double),
 
 /* The write of every psi at size N: median seconds of --repeat, and the
  * bytes of the file (removed after each write). */
-int lobes_measure(bench *b, const tsb_model *m, int size,
-                         tsb_exr_pixel pixel, tsb_exr_compression compression,
-                         double *seconds, long long *bytes)
+int bench_lobes_measure(bench *b, const tsb_model *m, int size,
+                        tsb_exr_pixel pixel, tsb_exr_compression compression,
+                        double *seconds, long long *bytes)
 {
     tsb_exr_options eo;
     int r;
@@ -145,22 +143,22 @@ int lobes_measure(bench *b, const tsb_model *m, int size,
     for (r = 0; r < b->plan->repeat; r++) {
         tsb_diag diag;
         tsb_status st;
-        double t0 = now();
+        double t0 = bench_now();
         diag.message[0] = '\0';
-        st = tsb_lobes_write(m, lobe_psi, BENCH_LOBE_PSI_COUNT, &eo,
+        st = tsb_lobes_write(m, bench_lobe_psi, BENCH_LOBE_PSI_COUNT, &eo,
                              b->lobes_path, &diag);
-        b->times[r] = now() - t0;
+        b->times[r] = bench_now() - t0;
         if (st != TSB_OK)
-            return failed(b, "lobes", st, &diag);
-        *bytes = file_bytes(b->lobes_path);
+            return bench_failed(b, "lobes", st, &diag);
+        *bytes = bench_file_bytes(b->lobes_path);
         remove(b->lobes_path);
     }
-    *seconds = median(b->times, b->plan->repeat);
+    *seconds = bench_median(b->times, b->plan->repeat);
     return CLI_OK;
 }
 
 /* One lobes row of the material; with store, the bilinear error. */
-int lobes_row(bench *b, const char *task, const char *setting,
+static int lobes_row(bench *b, const char *task, const char *setting,
                      int size, tsb_exr_pixel pixel,
                      tsb_exr_compression compression,
                      double (*store)(double))
@@ -171,15 +169,15 @@ int lobes_row(bench *b, const char *task, const char *setting,
     int rc;
 
     memset(&e, 0, sizeof e);
-    if ((rc = lobes_measure(b, &b->model, size, pixel, compression, &sec,
+    if ((rc = bench_lobes_measure(b, &b->model, size, pixel, compression, &sec,
                             &bytes)) != CLI_OK ||
         (store && (rc = lobe_errors(b, size, store, &e)) != CLI_OK))
         return rc;
-    put_row(b, task, setting, sec, bytes, store ? &e : NULL);
+    bench_put_row(b, task, setting, sec, bytes, store ? &e : NULL);
     return CLI_OK;
 }
 
-int task_lobes(bench *b)
+int bench_task_lobes(bench *b)
 {
     static const tsb_exr_compression comp[3] = {TSB_EXR_NONE, TSB_EXR_ZIP,
                                                 TSB_EXR_PIZ};
@@ -191,7 +189,7 @@ int task_lobes(bench *b)
     int i, rc;
 
     /* One untimed write first: OpenEXR's and OpenMP's first use. */
-    if ((rc = lobes_measure(b, &b->model, 64, TSB_EXR_FLOAT, TSB_EXR_NONE,
+    if ((rc = bench_lobes_measure(b, &b->model, 64, TSB_EXR_FLOAT, TSB_EXR_NONE,
                             &sec, &bytes)) != CLI_OK)
         return rc;
     for (i = 0; i < p->nlobe_sizes; i++) {

@@ -24,8 +24,8 @@ static const double merl_scale[TSB_CHANNELS] = {
     TSB_MERL_SCALE_R, TSB_MERL_SCALE_G, TSB_MERL_SCALE_B};
 
 /* Median seconds of --repeat bakes into table. */
-int time_bake(bench *b, const tsb_model *m, int threads, int n,
-                     double *table, double *seconds)
+int bench_time_bake(bench *b, const tsb_model *m, int threads, int n,
+                    double *table, double *seconds)
 {
     tsb_bake_options bo;
     int r;
@@ -36,31 +36,31 @@ int time_bake(bench *b, const tsb_model *m, int threads, int n,
     bo.progress = cli_progress_report;
     bo.progress_user = b->progress;
     for (r = 0; r < b->plan->repeat; r++) {
-        double t0 = now();
+        double t0 = bench_now();
         tsb_status st = tsb_merl_bake(m, &bo, table);
-        b->times[r] = now() - t0;
+        b->times[r] = bench_now() - t0;
         if (st != TSB_OK)
-            return failed(b, "bake", st, NULL);
+            return bench_failed(b, "bake", st, NULL);
     }
-    *seconds = median(b->times, b->plan->repeat);
+    *seconds = bench_median(b->times, b->plan->repeat);
     return CLI_OK;
 }
 
 /* Writes table to the directory (timed; file left for the caller). */
-int write_table(bench *b, const double *table, double *seconds,
+static int write_table(bench *b, const double *table, double *seconds,
                        long long *bytes)
 {
     tsb_diag diag;
     tsb_status st;
-    double t0 = now();
+    double t0 = bench_now();
 
     diag.message[0] = '\0';
     st = tsb_merl_write(b->merl_path, table, cli_progress_report, b->progress,
                         &diag);
-    *seconds = now() - t0;
+    *seconds = bench_now() - t0;
     if (st != TSB_OK)
-        return failed(b, "write", st, &diag);
-    *bytes = file_bytes(b->merl_path);
+        return bench_failed(b, "write", st, &diag);
+    *bytes = bench_file_bytes(b->merl_path);
     return CLI_OK;
 }
 
@@ -68,7 +68,7 @@ int write_table(bench *b, const double *table, double *seconds,
  * (tsb_merl_sample_dirs at the sub-bin centres; rho 0 below the horizon,
  * as the bake counts it). */
 
-int bin_means(bench *b, merl_bin *bins)
+static int bin_means(bench *b, merl_bin *bins)
 {
     const int n = BENCH_BIN_SUB;
     rng r;
@@ -79,13 +79,13 @@ int bin_means(bench *b, merl_bin *bins)
     for (q = 0; q < b->plan->merl_bins; q++) {
         merl_bin *bin = &bins[q];
         double acc[TSB_CHANNELS] = {0.0, 0.0, 0.0};
-        int i = (int)(rng_u64(&r) % TSB_MERL_THETA_H);
-        int j = (int)(rng_u64(&r) % TSB_MERL_THETA_D);
-        int k = (int)(rng_u64(&r) % TSB_MERL_PHI_D);
+        int i = (int)(bench_rng_u64(&r) % TSB_MERL_THETA_H);
+        int j = (int)(bench_rng_u64(&r) % TSB_MERL_THETA_D);
+        int k = (int)(bench_rng_u64(&r) % TSB_MERL_PHI_D);
         int sa, sb, sc, c;
 
-        if (stopped())
-            return failed(b, "merl", TSB_ERR_CANCELLED, NULL);
+        if (bench_stopped())
+            return bench_failed(b, "merl", TSB_ERR_CANCELLED, NULL);
         bin->cell = (size_t)k +
                     (size_t)TSB_MERL_PHI_D * ((size_t)j + TSB_MERL_THETA_D * (size_t)i);
         for (sa = 0; sa < n; sa++)
@@ -110,13 +110,13 @@ int bin_means(bench *b, merl_bin *bins)
 }
 
 /* Std coordinates of a direction, as a MERL reader takes them. */
-void std_coords(tsb_vec3 w, double *theta, double *phi)
+static void std_coords(tsb_vec3 w, double *theta, double *phi)
 {
     *theta = acos(fmax(-1.0, fmin(1.0, w.z)));
     *phi = atan2(w.y, w.x);
 }
 
-void lookup_errors(const bench *b, const double *table,
+static void lookup_errors(const bench *b, const double *table,
                           const tsb_vec3 *wi, const tsb_vec3 *wo,
                           err_acc *e)
 {
@@ -131,22 +131,22 @@ void lookup_errors(const bench *b, const double *table,
         std_coords(wo[i], &to, &po);
         tsb_merl_lookup(table, ti, pi, to, po, rgb);
         for (c = 0; c < TSB_CHANNELS; c++)
-            err_add(e, rgb[c], rho[c]);
+            bench_err_add(e, rgb[c], rho[c]);
     }
 }
 
-void binmean_errors(const bench *b, const double *table,
+static void binmean_errors(const bench *b, const double *table,
                            const merl_bin *bins, err_acc *e)
 {
     int q, c;
     for (q = 0; q < b->plan->merl_bins; q++)
         for (c = 0; c < TSB_CHANNELS; c++)
-            err_add(e, table[(size_t)c * TSB_MERL_CELLS + bins[q].cell] *
+            bench_err_add(e, table[(size_t)c * TSB_MERL_CELLS + bins[q].cell] *
                            merl_scale[c],
                     bins[q].mean[c]);
 }
 
-void setting_ss(char *buf, size_t len, int n)
+static void setting_ss(char *buf, size_t len, int n)
 {
     if (n <= 1)
         snprintf(buf, len, "centre");
@@ -155,7 +155,7 @@ void setting_ss(char *buf, size_t len, int n)
 }
 
 /* merl-lookup, merl-binmean, merl-write, merl-threads. */
-int task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
+int bench_task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
 {
     const bench_plan *p = b->plan;
     double *table = malloc(sizeof(double) * TSB_MERL_VALUES);
@@ -165,7 +165,7 @@ int task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
     int s, t, rc = CLI_OK;
 
     if (!table || !bins) {
-        rc = failed(b, "merl", TSB_ERR_NOMEM, NULL);
+        rc = bench_failed(b, "merl", TSB_ERR_NOMEM, NULL);
         goto done;
     }
     /* Touch every page once, and start OpenMP's threads with one untimed
@@ -178,7 +178,7 @@ int task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
         bo.progress = cli_progress_report;
         bo.progress_user = b->progress;
         if ((st = tsb_merl_bake(&b->model, &bo, table)) != TSB_OK) {
-            rc = failed(b, "bake", st, NULL);
+            rc = bench_failed(b, "bake", st, NULL);
             goto done;
         }
     }
@@ -189,13 +189,13 @@ int task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
         double sec, wsec;
         memset(&el, 0, sizeof el);
         memset(&eb, 0, sizeof eb);
-        if ((rc = time_bake(b, &b->model, 0, p->supersample[s], table,
+        if ((rc = bench_time_bake(b, &b->model, 0, p->supersample[s], table,
                             &sec)) != CLI_OK ||
             (rc = write_table(b, table, &wsec, &bytes)) != CLI_OK)
             goto done;
         remove(b->merl_path);
-        if (stopped()) {
-            rc = failed(b, "merl", TSB_ERR_CANCELLED, NULL);
+        if (bench_stopped()) {
+            rc = bench_failed(b, "merl", TSB_ERR_CANCELLED, NULL);
             goto done;
         }
         lookup_errors(b, table, wi, wo, &el);
@@ -208,9 +208,9 @@ int task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
         look[s].max_err = look[s].rms_err = NAN;
         mean[s] = look[s];
         mean[s].task = "merl-binmean";
-        set_errors(&look[s], &el);
-        set_errors(&mean[s], &eb);
-        advance(b, 2); /* its merl-lookup and merl-binmean rows */
+        bench_set_errors(&look[s], &el);
+        bench_set_errors(&mean[s], &eb);
+        bench_advance(b, 2); /* its merl-lookup and merl-binmean rows */
     }
     for (s = 0; s < p->nsupersample; s++)
         if (b->nrows < BENCH_MAX_ROWS)
@@ -218,7 +218,7 @@ int task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
     for (s = 0; s < p->nsupersample; s++)
         if (b->nrows < BENCH_MAX_ROWS)
             b->rows[b->nrows++] = mean[s];
-    flush_rows(b);
+    bench_flush_rows(b);
 
     /* The write of the last table, --repeat times. */
     for (s = 0; s < p->repeat; s++) {
@@ -228,7 +228,7 @@ int task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
         remove(b->merl_path);
         b->times[s] = sec;
     }
-    put_row(b, "merl-write", "write", median(b->times, p->repeat), bytes,
+    bench_put_row(b, "merl-write", "write", bench_median(b->times, p->repeat), bytes,
             NULL);
 
     /* The bake per thread count and level (issue 2's benchmark). */
@@ -237,13 +237,13 @@ int task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
             char setting[32];
             double sec;
             size_t w;
-            if ((rc = time_bake(b, &b->model, p->threads[t],
+            if ((rc = bench_time_bake(b, &b->model, p->threads[t],
                                 p->supersample[s], table, &sec)) != CLI_OK)
                 goto done;
             w = (size_t)snprintf(setting, sizeof setting, "t%d ",
                                  p->threads[t]);
             setting_ss(setting + w, sizeof setting - w, p->supersample[s]);
-            put_row(b, "merl-threads", setting, sec, -1, NULL);
+            bench_put_row(b, "merl-threads", setting, sec, -1, NULL);
         }
     }
 done:

@@ -23,8 +23,8 @@
 
 
 /* The pairs of every random-pair row: the first `count` of the stream. */
-paper_pair *draw_pairs(long count, tsb_vec3 *wi, tsb_vec3 *wo,
-                              long nvec)
+paper_pair *bench_draw_pairs(long count, tsb_vec3 *wi, tsb_vec3 *wo,
+                             long nvec)
 {
     paper_pair *p = malloc(sizeof *p * (size_t)count);
     rng r;
@@ -34,7 +34,7 @@ paper_pair *draw_pairs(long count, tsb_vec3 *wi, tsb_vec3 *wo,
         return NULL;
     r.s = BENCH_SEED;
     for (i = 0; i < count; i++) {
-        tsb_vec3 a = rng_hemisphere(&r), c = rng_hemisphere(&r);
+        tsb_vec3 a = bench_rng_hemisphere(&r), c = bench_rng_hemisphere(&r);
         tsb_angles_from_vectors(a, c, &p[i].psi, &p[i].theta, &p[i].phi);
         if (i < nvec) {
             wi[i] = a;
@@ -45,7 +45,7 @@ paper_pair *draw_pairs(long count, tsb_vec3 *wi, tsb_vec3 *wo,
 }
 
 /* Median seconds per 10^6 calls of one path over the pairs. */
-int time_path(bench *b, const paper_pair *p, long n, int rho,
+static int time_path(bench *b, const paper_pair *p, long n, int rho,
                      const tsb_model *m, tsb_path path, double *per_million)
 {
     volatile double sink = 0.0;
@@ -53,7 +53,7 @@ int time_path(bench *b, const paper_pair *p, long n, int rho,
     long i;
 
     for (r = 0; r < b->plan->repeat; r++) {
-        double t0 = now(), acc = 0.0;
+        double t0 = bench_now(), acc = 0.0;
         for (i = 0; i < n; i++) {
             double v[TSB_CHANNELS];
             if (rho)
@@ -61,19 +61,19 @@ int time_path(bench *b, const paper_pair *p, long n, int rho,
             else
                 tsb_g_over_cos_deg(path, p[i].psi, p[i].theta, p[i].phi, v);
             acc += v[0];
-            if (i % (CHECK_EVERY * 16) == 0 && stopped())
+            if (i % (CHECK_EVERY * 16) == 0 && bench_stopped())
                 return -1;
         }
-        b->times[r] = now() - t0;
+        b->times[r] = bench_now() - t0;
         sink += acc;
     }
     (void)sink;
-    *per_million = median(b->times, b->plan->repeat) * 1e6 / (double)n;
+    *per_million = bench_median(b->times, b->plan->repeat) * 1e6 / (double)n;
     return 0;
 }
 
 /* The G rows (rho = 0) or the rho rows (rho = 1): paper, then vector. */
-int task_paths(bench *b, const paper_pair *p, int rho)
+int bench_task_paths(bench *b, const paper_pair *p, int rho)
 {
     const char *task = rho ? "rho" : "G";
     long n = b->plan->eval_pairs, i;
@@ -86,10 +86,10 @@ int task_paths(bench *b, const paper_pair *p, int rho)
         if (time_path(b, p, n, rho, k == 0 ? &b->paper : &b->model,
                       k == 0 ? TSB_PATH_PAPER : TSB_PATH_VECTOR,
                       &sec[k]) != 0)
-            return failed(b, task, TSB_ERR_CANCELLED, NULL);
+            return bench_failed(b, task, TSB_ERR_CANCELLED, NULL);
     for (i = 0; i < n; i++) {
-        if (i % CHECK_EVERY == 0 && stopped())
-            return failed(b, task, TSB_ERR_CANCELLED, NULL);
+        if (i % CHECK_EVERY == 0 && bench_stopped())
+            return bench_failed(b, task, TSB_ERR_CANCELLED, NULL);
         if (rho) {
             long double ref[TSB_CHANNELS];
             double v[2][TSB_CHANNELS];
@@ -102,7 +102,7 @@ int task_paths(bench *b, const paper_pair *p, int rho)
                 continue; /* no finite value (masking off, grazing) */
             for (k = 0; k < 2; k++)
                 for (c = 0; c < TSB_CHANNELS; c++)
-                    err_add(&e[k], v[k][c], ref[c]);
+                    bench_err_add(&e[k], v[k][c], ref[c]);
         } else {
             long double ref;
             double v[2];
@@ -114,11 +114,11 @@ int task_paths(bench *b, const paper_pair *p, int rho)
                                    p[i].phi, &v[1]) != TSB_OK)
                 continue;
             for (k = 0; k < 2; k++)
-                err_add(&e[k], v[k], ref);
+                bench_err_add(&e[k], v[k], ref);
         }
     }
     for (k = 0; k < 2; k++)
-        put_row(b, task, k == 0 ? "paper" : "vector", sec[k], -1, &e[k]);
+        bench_put_row(b, task, k == 0 ? "paper" : "vector", sec[k], -1, &e[k]);
     return CLI_OK;
 }
 

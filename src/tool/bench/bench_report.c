@@ -23,7 +23,7 @@
 
 /* "  head: text", wrapped at 78 columns, the lines after the first
  * indented by 4. */
-void put_wrapped(const char *head, const char *text)
+static void put_wrapped(const char *head, const char *text)
 {
     const int width = 78, indent = 4;
     int col = printf("  %s:", head);
@@ -48,7 +48,7 @@ void put_wrapped(const char *head, const char *text)
     putchar('\n');
 }
 
-int has_task(const bench *b, const char *task)
+static int has_task(const bench *b, const char *task)
 {
     size_t i;
     for (i = 0; i < b->nrows; i++)
@@ -57,7 +57,7 @@ int has_task(const bench *b, const char *task)
     return 0;
 }
 
-void put_references(const bench *b)
+void bench_put_references(const bench *b)
 {
     const bench_plan *p = b->plan;
     char t[1024];
@@ -142,7 +142,7 @@ void put_references(const bench *b)
 }
 
 /* The tasks that have errors, in table order, each one series. */
-int write_plot(bench *b, const char *material)
+int bench_write_plot(bench *b, const char *material)
 {
     const char *tasks[BENCH_MAX_ROWS];
     double x[BENCH_MAX_ROWS], y[BENCH_MAX_ROWS];
@@ -157,7 +157,7 @@ int write_plot(bench *b, const char *material)
     plot = svg_plot_begin(title, "seconds", SVG_LOG, "max relative error",
                           SVG_LOG);
     if (!plot)
-        return failed(b, "--plot", TSB_ERR_NOMEM, NULL);
+        return bench_failed(b, "--plot", TSB_ERR_NOMEM, NULL);
     for (i = 0; i < b->nrows; i++) {
         for (j = 0; j < nt && strcmp(tasks[j], b->rows[i].task) != 0; j++)
             ;
@@ -186,7 +186,7 @@ int write_plot(bench *b, const char *material)
               svg_plot_add_hline(plot, 0x1p-11, "half: 2^-11") != 0;
     if (bad) {
         svg_plot_free(plot);
-        return failed(b, "--plot", TSB_ERR_NOMEM, NULL);
+        return bench_failed(b, "--plot", TSB_ERR_NOMEM, NULL);
     }
     bad = svg_plot_save(plot, b->plan->plot, why, sizeof why);
     svg_plot_free(plot);
@@ -199,7 +199,7 @@ int write_plot(bench *b, const char *material)
 
 /* Before a long run: can --plot's file be made where it is asked for?
  * (The save itself still reports any failure at the end.) */
-int plot_target_ok(const char *cmd, const char *path)
+int bench_plot_target_ok(const char *cmd, const char *path)
 {
     const char *slash = strrchr(path, '/');
     char *dir;

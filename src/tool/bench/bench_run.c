@@ -20,20 +20,20 @@
 /* Time, random numbers, errors.                                       */
 /* ------------------------------------------------------------------ */
 
-double now(void)
+double bench_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int cmp_double(const void *a, const void *b)
+static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
 }
 
-double median(double *v, int n)
+double bench_median(double *v, int n)
 {
     qsort(v, (size_t)n, sizeof *v, cmp_double);
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
@@ -41,7 +41,7 @@ double median(double *v, int n)
 
 /* splitmix64 (as tests/tsb_test.h): the same points on every machine. */
 
-uint64_t rng_u64(rng *r)
+uint64_t bench_rng_u64(rng *r)
 {
     uint64_t z = (r->s += 0x9E3779B97F4A7C15ull);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -50,16 +50,16 @@ uint64_t rng_u64(rng *r)
 }
 
 /* Uniform in [0, 1). */
-double rng_unit(rng *r)
+double bench_rng_unit(rng *r)
 {
-    return (double)(rng_u64(r) >> 11) * (1.0 / 9007199254740992.0);
+    return (double)(bench_rng_u64(r) >> 11) * (1.0 / 9007199254740992.0);
 }
 
 /* Uniform in solid angle over the upper hemisphere: cos theta uniform in
  * [0, 1), phi uniform in [0, 2 pi). */
-tsb_vec3 rng_hemisphere(rng *r)
+tsb_vec3 bench_rng_hemisphere(rng *r)
 {
-    double c = rng_unit(r), ph = 2.0 * M_PI * rng_unit(r);
+    double c = bench_rng_unit(r), ph = 2.0 * M_PI * bench_rng_unit(r);
     double s = sqrt(fmax(0.0, 1.0 - c * c));
     tsb_vec3 w;
     w.x = s * cos(ph);
@@ -70,7 +70,7 @@ tsb_vec3 rng_hemisphere(rng *r)
 
 /* Relative errors |value - ref| / ref where ref > 0: max and RMS. */
 
-void err_add(err_acc *e, double value, long double ref)
+void bench_err_add(err_acc *e, double value, long double ref)
 {
     double d;
     if (!(ref > 0))
@@ -90,7 +90,7 @@ void err_add(err_acc *e, double value, long double ref)
 
 
 
-bench_row *add_row(bench *b, const char *task, const char *setting)
+static bench_row *add_row(bench *b, const char *task, const char *setting)
 {
     bench_row *r;
     if (b->nrows >= BENCH_MAX_ROWS)
@@ -104,7 +104,7 @@ bench_row *add_row(bench *b, const char *task, const char *setting)
     return r;
 }
 
-void set_errors(bench_row *r, const err_acc *e)
+void bench_set_errors(bench_row *r, const err_acc *e)
 {
     if (!r || e->n == 0)
         return;
@@ -113,7 +113,7 @@ void set_errors(bench_row *r, const err_acc *e)
 }
 
 /* n more rows are measured: the progress moves on to the next. */
-void advance(bench *b, int n)
+void bench_advance(bench *b, int n)
 {
     b->rows_done += n;
     cli_progress_span(b->progress, (double)b->rows_done / b->rows_total,
@@ -121,7 +121,7 @@ void advance(bench *b, int n)
 }
 
 /* Prints the rows measured since the last call, as they come. */
-void flush_rows(bench *b)
+void bench_flush_rows(bench *b)
 {
     if (b->printed < b->nrows)
         cli_progress_hide(b->progress); /* stdout may be its terminal */
@@ -158,23 +158,23 @@ void flush_rows(bench *b)
 }
 
 /* Adds and prints a row of seconds, bytes and errors (e may be NULL). */
-void put_row(bench *b, const char *task, const char *setting,
-                    double seconds, long long bytes, const err_acc *e)
+void bench_put_row(bench *b, const char *task, const char *setting,
+                   double seconds, long long bytes, const err_acc *e)
 {
     bench_row *row = add_row(b, task, setting);
     if (row) {
         row->seconds = seconds;
         row->bytes = bytes;
         if (e)
-            set_errors(row, e);
+            bench_set_errors(row, e);
     }
-    flush_rows(b);
-    advance(b, 1);
+    bench_flush_rows(b);
+    bench_advance(b, 1);
 }
 
 /* The exit status of a failed step, "interrupted" if a signal caused it. */
-int failed(const bench *b, const char *what, tsb_status st,
-                  const tsb_diag *diag)
+int bench_failed(const bench *b, const char *what, tsb_status st,
+                 const tsb_diag *diag)
 {
     if (st == TSB_ERR_CANCELLED || cli_interrupted()) {
         cli_error(b->cmd, "interrupted");
@@ -183,20 +183,20 @@ int failed(const bench *b, const char *what, tsb_status st,
     return cli_status(b->cmd, what, st, diag);
 }
 
-/* Nonzero once a signal has arrived: the caller returns through failed(). */
-int stopped(void)
+/* Nonzero once a signal has arrived: the caller returns through bench_failed(). */
+int bench_stopped(void)
 {
     return cli_interrupted() != 0;
 }
 
 
-long long file_bytes(const char *path)
+long long bench_file_bytes(const char *path)
 {
     struct stat st;
     return stat(path, &st) == 0 ? (long long)st.st_size : -1;
 }
 
-int make_dir(bench *b)
+int bench_make_dir(bench *b)
 {
     const char *base = getenv("TMPDIR");
     size_t len;
@@ -211,7 +211,7 @@ int make_dir(bench *b)
     if (!b->dir || !b->merl_path || !b->lobes_path) {
         free(b->dir);
         b->dir = NULL;
-        return failed(b, "bench", TSB_ERR_NOMEM, NULL);
+        return bench_failed(b, "bench", TSB_ERR_NOMEM, NULL);
     }
     snprintf(b->dir, len, "%s/tsbrdf-bench.XXXXXX", base);
     if (!mkdtemp(b->dir)) {
@@ -227,7 +227,7 @@ int make_dir(bench *b)
 }
 
 /* Removes our two files (absent is fine) and the directory. */
-int remove_dir(bench *b)
+int bench_remove_dir(bench *b)
 {
     int rc = CLI_OK;
     if (!b->dir)

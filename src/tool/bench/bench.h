@@ -24,7 +24,8 @@
 #define BENCH_ALBEDO_PSI 45.0
 #define BENCH_LOBE_PSI_COUNT 4
 
-#define CHECK_EVERY 4096 /* points between two looks at the signal flag */
+/* Points between two looks at the signal flag. */
+#define BENCH_CHECK_EVERY 4096
 
 /* The lobes' incidence angles: tsbrdf lobes' default (the paper's Fig. 2). */
 extern const double bench_lobe_psi[BENCH_LOBE_PSI_COUNT];

@@ -47,7 +47,8 @@ int bench_task_albedo(bench *b)
         for (c = 0; c < TSB_CHANNELS; c++)
             bench_err_add(&e, a[c], ref[c]);
         snprintf(setting, sizeof setting, "%d", n);
-        bench_put_row(b, "albedo", setting, bench_median(b->times, p->repeat), -1, &e);
+        bench_put_row(b, "albedo", setting,
+                      bench_median(b->times, p->repeat), -1, &e);
     }
     return CLI_OK;
 }
@@ -88,13 +89,14 @@ int bench_task_effects_merl(bench *b)
         err_acc e;
         size_t i;
         if ((rc = effects_model(b, which, &m)) != CLI_OK ||
-            (rc = bench_time_bake(b, &m, 0, 1, which ? one : all, &sec)) != CLI_OK)
+            (rc = bench_time_bake(b, &m, 0, 1, which ? one : all,
+                                  &sec)) != CLI_OK)
             goto done;
         memset(&e, 0, sizeof e);
         for (i = 0; which && i < (size_t)TSB_MERL_VALUES; i++)
             bench_err_add(&e, one[i], all[i]);
         bench_put_row(b, "effects-merl", effect_setting[which], sec, -1,
-                which ? &e : NULL);
+                      which ? &e : NULL);
     }
 done:
     free(one);
@@ -120,8 +122,8 @@ int bench_task_effects_lobes(bench *b)
         double sec;
         err_acc e;
         if ((rc = effects_model(b, which, &m)) != CLI_OK ||
-            (rc = bench_lobes_measure(b, &m, size, TSB_EXR_FLOAT, TSB_EXR_NONE,
-                                &sec, &bytes)) != CLI_OK)
+            (rc = bench_lobes_measure(b, &m, size, TSB_EXR_FLOAT,
+                                      TSB_EXR_NONE, &sec, &bytes)) != CLI_OK)
             goto done;
         memset(&e, 0, sizeof e);
         for (q = 0; q < BENCH_LOBE_PSI_COUNT; q++) {
@@ -129,7 +131,7 @@ int bench_task_effects_lobes(bench *b)
             size_t i;
             int c;
             if (bench_lobe_image(&m, bench_lobe_psi[q], size, NULL,
-                           which ? one : ref) != 0) {
+                                 which ? one : ref) != 0) {
                 rc = bench_failed(b, "effects", TSB_ERR_CANCELLED, NULL);
                 goto done;
             }
@@ -138,7 +140,7 @@ int bench_task_effects_lobes(bench *b)
                     bench_err_add(&e, one[4 * i + c], ref[4 * i + c]);
         }
         bench_put_row(b, "effects-lobes", effect_setting[which], sec, bytes,
-                which ? &e : NULL);
+                      which ? &e : NULL);
     }
 done:
     free(one);

@@ -77,14 +77,16 @@ static int lobe_errors(bench *b, int size, double (*store)(double),
         double sp = sin(bench_lobe_psi[q] * M_PI / 180.0);
         double cp = cos(bench_lobe_psi[q] * M_PI / 180.0);
         long i;
-        if (bench_lobe_image(&b->model, bench_lobe_psi[q], size, store, img) != 0) {
+        if (bench_lobe_image(&b->model, bench_lobe_psi[q], size, store,
+                             img) != 0) {
             free(img);
             return bench_failed(b, "lobes", TSB_ERR_CANCELLED, NULL);
         }
         for (i = 0; i < b->plan->lobe_points; i++) {
             int tries;
             for (tries = 0; tries < 10000; tries++) {
-                double rad = sqrt(bench_rng_unit(&r)), ang = 2.0 * M_PI * bench_rng_unit(&r);
+                double rad = sqrt(bench_rng_unit(&r));
+                double ang = 2.0 * M_PI * bench_rng_unit(&r);
                 double u = rad * cos(ang), v = rad * sin(ang);
                 double fx = (u + 1.0) * size / 2.0 - 0.5;
                 double fy = (1.0 - v) * size / 2.0 - 0.5;
@@ -169,8 +171,8 @@ static int lobes_row(bench *b, const char *task, const char *setting,
     int rc;
 
     memset(&e, 0, sizeof e);
-    if ((rc = bench_lobes_measure(b, &b->model, size, pixel, compression, &sec,
-                            &bytes)) != CLI_OK ||
+    if ((rc = bench_lobes_measure(b, &b->model, size, pixel, compression,
+                                  &sec, &bytes)) != CLI_OK ||
         (store && (rc = lobe_errors(b, size, store, &e)) != CLI_OK))
         return rc;
     bench_put_row(b, task, setting, sec, bytes, store ? &e : NULL);
@@ -189,8 +191,8 @@ int bench_task_lobes(bench *b)
     int i, rc;
 
     /* One untimed write first: OpenEXR's and OpenMP's first use. */
-    if ((rc = bench_lobes_measure(b, &b->model, 64, TSB_EXR_FLOAT, TSB_EXR_NONE,
-                            &sec, &bytes)) != CLI_OK)
+    if ((rc = bench_lobes_measure(b, &b->model, 64, TSB_EXR_FLOAT,
+                                  TSB_EXR_NONE, &sec, &bytes)) != CLI_OK)
         return rc;
     for (i = 0; i < p->nlobe_sizes; i++) {
         snprintf(setting, sizeof setting, "%d", p->lobe_sizes[i]);

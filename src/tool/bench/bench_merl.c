@@ -141,9 +141,10 @@ static void binmean_errors(const bench *b, const double *table,
     int q, c;
     for (q = 0; q < b->plan->merl_bins; q++)
         for (c = 0; c < TSB_CHANNELS; c++)
-            bench_err_add(e, table[(size_t)c * TSB_MERL_CELLS + bins[q].cell] *
-                           merl_scale[c],
-                    bins[q].mean[c]);
+            bench_err_add(e,
+                          table[(size_t)c * TSB_MERL_CELLS + bins[q].cell] *
+                              merl_scale[c],
+                          bins[q].mean[c]);
 }
 
 static void setting_ss(char *buf, size_t len, int n)
@@ -189,8 +190,8 @@ int bench_task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
         double sec, wsec;
         memset(&el, 0, sizeof el);
         memset(&eb, 0, sizeof eb);
-        if ((rc = bench_time_bake(b, &b->model, 0, p->supersample[s], table,
-                            &sec)) != CLI_OK ||
+        if ((rc = bench_time_bake(b, &b->model, 0, p->supersample[s],
+                                  table, &sec)) != CLI_OK ||
             (rc = write_table(b, table, &wsec, &bytes)) != CLI_OK)
             goto done;
         remove(b->merl_path);
@@ -228,8 +229,8 @@ int bench_task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
         remove(b->merl_path);
         b->times[s] = sec;
     }
-    bench_put_row(b, "merl-write", "write", bench_median(b->times, p->repeat), bytes,
-            NULL);
+    bench_put_row(b, "merl-write", "write",
+                  bench_median(b->times, p->repeat), bytes, NULL);
 
     /* The bake per thread count and level (issue 2's benchmark). */
     for (t = 0; t < p->nthreads; t++) {
@@ -238,7 +239,8 @@ int bench_task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
             double sec;
             size_t w;
             if ((rc = bench_time_bake(b, &b->model, p->threads[t],
-                                p->supersample[s], table, &sec)) != CLI_OK)
+                                      p->supersample[s], table,
+                                      &sec)) != CLI_OK)
                 goto done;
             w = (size_t)snprintf(setting, sizeof setting, "t%d ",
                                  p->threads[t]);

@@ -61,7 +61,7 @@ static int time_path(bench *b, const paper_pair *p, long n, int rho,
             else
                 tsb_g_over_cos_deg(path, p[i].psi, p[i].theta, p[i].phi, v);
             acc += v[0];
-            if (i % (CHECK_EVERY * 16) == 0 && bench_stopped())
+            if (i % (BENCH_CHECK_EVERY * 16) == 0 && bench_stopped())
                 return -1;
         }
         b->times[r] = bench_now() - t0;
@@ -88,7 +88,7 @@ int bench_task_paths(bench *b, const paper_pair *p, int rho)
                       &sec[k]) != 0)
             return bench_failed(b, task, TSB_ERR_CANCELLED, NULL);
     for (i = 0; i < n; i++) {
-        if (i % CHECK_EVERY == 0 && bench_stopped())
+        if (i % BENCH_CHECK_EVERY == 0 && bench_stopped())
             return bench_failed(b, task, TSB_ERR_CANCELLED, NULL);
         if (rho) {
             long double ref[TSB_CHANNELS];

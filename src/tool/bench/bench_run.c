@@ -183,7 +183,8 @@ int bench_failed(const bench *b, const char *what, tsb_status st,
     return cli_status(b->cmd, what, st, diag);
 }
 
-/* Nonzero once a signal has arrived: the caller returns through bench_failed(). */
+/* Nonzero once a signal has arrived: the caller returns through
+ * bench_failed(). */
 int bench_stopped(void)
 {
     return cli_interrupted() != 0;

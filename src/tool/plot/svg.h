@@ -85,8 +85,10 @@ int svg_plot_add_vline(svg_plot *p, double x, const char *label);
 int svg_plot_write(const svg_plot *p, FILE *out);
 
 /* Writes the document to a temporary file beside path (path.tmp.XXXXXX,
- * mode as a new file gets from the umask) and renames it over path once
- * complete: on failure nothing is left and a file at path is unchanged.
+ * mode 0644 less the umask) and renames it over path once complete, with
+ * the io layer's writer (tsb_safe_file, atomic_file.h; no fsync): on
+ * failure nothing is left and a file at path is unchanged; a path that is
+ * a directory or a device is refused.
  * Returns 0, or -1 with why (if not NULL) filled as "cannot create
  * 'path.tmp.x1Y2z3': Permission denied". */
 int svg_plot_save(const svg_plot *p, const char *path, char *why,

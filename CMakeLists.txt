@@ -81,6 +81,7 @@ set(TSB_CORE_LD_SOURCES
 )
 set(TSB_IO_SOURCES
   src/io/atomic_file.c
+  src/io/input.c
   src/io/numbers.c
   src/io/merl.c
   src/io/exr_pixels.c

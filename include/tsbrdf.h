@@ -442,8 +442,9 @@ TSB_API tsb_status tsb_merl_bake_file(const tsb_model *model,
                               tsb_diag *diag);
 
 /* Reads a MERL file into a newly allocated table of TSB_MERL_VALUES
- * doubles (free it with tsb_free). TSB_ERR_IO if it cannot be read,
- * TSB_ERR_FORMAT if the header is not 90 90 180 (little-endian int32) or
+ * doubles (free it with tsb_free). TSB_ERR_IO if it cannot be read or is
+ * not a regular file (a directory, a FIFO, a device: refused without
+ * waiting on it), TSB_ERR_FORMAT if the header is not 90 90 180 (little-endian int32) or
  * the size is not exactly TSB_MERL_FILE_SIZE. */
 TSB_API tsb_status tsb_merl_read(const char *path, double **table, tsb_diag *diag);
 

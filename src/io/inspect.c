@@ -984,21 +984,13 @@ tsb_status tsb_info_read(const char *path, tsb_info **info, tsb_diag *diag)
     if (info) *info = NULL;
     if (!path || !info) return TSB_ERR_NULL;
 
-    int fd = open(path, O_RDONLY);
-    if (fd < 0) {
-        tsb_diag_set(diag, "cannot open '%s': %s", path,
-                     tsb_errno_text(errno, text, sizeof text));
-        return TSB_ERR_IO;
-    }
-    int bad = fstat(fd, &sb) != 0 ? errno : !S_ISREG(sb.st_mode) ? -1 : 0;
-    if (bad) {
-        /* EXR parts are read at their offsets and a MERL table is judged
-         * by its size: a pipe or a device will not do. */
+    /* EXR parts are read at their offsets and a MERL table is judged by
+     * its size: only a regular file will do (tsb_open_input). */
+    int fd = tsb_open_input(path, diag);
+    if (fd < 0) return TSB_ERR_IO;
+    if (fstat(fd, &sb) != 0) {
         tsb_diag_set(diag, "cannot read '%s': %s", path,
-                     bad > 0 ? tsb_errno_text(bad, text, sizeof text)
-                     : S_ISDIR(sb.st_mode)
-                         ? tsb_errno_text(EISDIR, text, sizeof text)
-                         : "not a regular file");
+                     tsb_errno_text(errno, text, sizeof text));
         close(fd);
         return TSB_ERR_IO;
     }

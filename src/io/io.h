@@ -31,6 +31,12 @@ void tsb_diag_set(tsb_diag *diag, const char *fmt, ...)
  * library is reentrant, strerror need not be); returns buf (atomic_file.c). */
 const char *tsb_errno_text(int errnum, char *buf, size_t len);
 
+/* Opens path to read, a regular file only, without ever blocking on a FIFO
+ * or a device (input.c): the descriptor, or -1 with the reason in diag
+ * ("cannot open 'P': ..." or "cannot read 'P': not a regular file"). The
+ * caller reports TSB_ERR_IO. */
+int tsb_open_input(const char *path, tsb_diag *diag);
+
 /* 1 if the 12 bytes h are a MERL table's header, 90 90 180 as
  * little-endian int32, else 0 (merl.c; tsb_merl_read checks the rest). */
 int tsb_merl_header_ok(const unsigned char *h);

@@ -644,26 +644,17 @@ tsb_status tsb_merl_read(const char *path, double **table, tsb_diag *diag)
     if (table) *table = NULL;
     if (!path || !table) return TSB_ERR_NULL;
 
-    int fd = open(path, O_RDONLY);
-    if (fd < 0) {
-        char text[128];
-        tsb_diag_set(diag, "cannot open '%s': %s", path,
-                     tsb_errno_text(errno, text, sizeof text));
-        return TSB_ERR_IO;
-    }
+    int fd = tsb_open_input(path, diag);
+    if (fd < 0) return TSB_ERR_IO;
     struct stat st;
     if (fstat(fd, &st) != 0) {
         tsb_status s = read_error(diag, path, errno);
         close(fd);
         return s;
     }
-    if (S_ISDIR(st.st_mode)) {
-        close(fd);
-        return read_error(diag, path, EISDIR);
-    }
-    /* A regular file is judged by its size before 35 MB are allocated; a
-     * pipe or a device is read and judged by what it gives. */
-    if (S_ISREG(st.st_mode) && (long long)st.st_size != TSB_MERL_FILE_SIZE) {
+    /* A regular file (tsb_open_input) is judged by its size before 35 MB
+     * are allocated. */
+    if ((long long)st.st_size != TSB_MERL_FILE_SIZE) {
         close(fd);
         diag_size(diag, path, (long long)st.st_size);
         return TSB_ERR_FORMAT;

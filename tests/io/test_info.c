@@ -714,6 +714,14 @@ static void test_missing_and_directory(void **state)
     assert_info_fails(path, TSB_ERR_IO, "No such file or directory");
     assert_info_fails(dir, TSB_ERR_IO, "Is a directory");
     assert_info_fails("/dev/null", TSB_ERR_IO, "not a regular file");
+    /* a FIFO with no writer: refused at once, not waited on (the alarm
+     * turns a hang into a failure) */
+    path_in(path, sizeof path, "fifo.exr");
+    assert_int_equal(mkfifo(path, 0600), 0);
+    alarm(20);
+    assert_info_fails(path, TSB_ERR_IO, "not a regular file");
+    alarm(0);
+    unlink(path);
 }
 
 static void test_null(void **state)

@@ -817,6 +817,29 @@ static void test_file_errors(void **state)
     free(t);
 }
 
+/* Only a regular file is read, and a FIFO is refused without waiting for a
+ * writer (open() of a FIFO blocks forever otherwise: the alarm turns such a
+ * hang into a failure). A device is refused too. */
+static void test_read_refuses_non_regular(void **state)
+{
+    fixture *fx = *state;
+    char path[200];
+    snprintf(path, sizeof path, "%s/fifo.binary", fx->dir);
+    assert_int_equal(mkfifo(path, 0600), 0);
+    tsb_diag d;
+    double *t = NULL;
+    alarm(20);
+    assert_int_equal(tsb_merl_read(path, &t, &d), TSB_ERR_IO);
+    alarm(0);
+    assert_null(t);
+    assert_non_null(strstr(d.message, "not a regular file"));
+    assert_int_equal(tsb_merl_read("/dev/null", &t, &d), TSB_ERR_IO);
+    assert_non_null(strstr(d.message, "not a regular file"));
+    assert_int_equal(tsb_merl_read(fx->dir, &t, &d), TSB_ERR_IO);
+    assert_non_null(strstr(d.message, "Is a directory"));
+    unlink(path);
+}
+
 /* ---------------------------------------------------------------- lookup */
 
 static void test_half_diff_known(void **state)
@@ -939,6 +962,7 @@ int main(void)
         cmocka_unit_test(test_half_diff_known),
         cmocka_unit_test(test_bins_rules),
         cmocka_unit_test(test_lookup),
+        FILE_TEST(test_read_refuses_non_regular),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -937,6 +937,20 @@ static void test_lookup_bad_files(void **state)
     assert_contains(r.err, "missing.binary");
     run_free(&r);
 
+    /* A FIFO is refused at once, for lookup and info alike (they used to
+     * block in open() forever: the test's own timeout would catch that). */
+    snprintf(path, sizeof path, "%s/fifo.binary", f->dir);
+    assert_int_equal(mkfifo(path, 0600), 0);
+    RUN(&r, "lookup", path, "45", "45", "0");
+    assert_failed(&r, 1, "tsbrdf: lookup: ");
+    assert_contains(r.err, "not a regular file");
+    run_free(&r);
+    RUN(&r, "info", path);
+    assert_failed(&r, 1, "tsbrdf: info: ");
+    assert_contains(r.err, "not a regular file");
+    run_free(&r);
+    unlink(path);
+
     snprintf(path, sizeof path, "%s/bad.binary", f->dir);
     /* Truncated by one value, by most of it, to nothing; one byte too
      * many. */

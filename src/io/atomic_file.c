@@ -11,6 +11,7 @@
 #include "io.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -138,6 +139,22 @@ tsb_status tsb_safe_open(tsb_safe_file *f, const char *path, tsb_diag *diag)
         diag_errno(diag, "create", f->temp_path, errno);
         release(f);
         return TSB_ERR_IO;
+    }
+    /* Never 0, 1 or 2: if the embedding program closed one of those,
+     * mkstemp returns it, and whatever the program then writes to its
+     * stdout or stderr would land in the output. Move the temporary above
+     * them, leaving the closed ones closed. */
+    if (fd <= 2) {
+        int high = fcntl(fd, F_DUPFD, 3);
+        int e = errno;
+        close(fd);
+        if (high < 0) {
+            unlink(f->temp_path);
+            diag_errno(diag, "create", f->temp_path, e);
+            release(f);
+            return TSB_ERR_IO;
+        }
+        fd = high;
     }
     /* mkstemp makes the file 0600; it becomes the user's output, so give
      * it 0644 less the umask (fopen would give 0666 less the umask; we do

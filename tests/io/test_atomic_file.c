@@ -9,6 +9,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -167,6 +168,39 @@ static void test_abort_leaves_nothing(void **state)
     assert_int_equal(count_temps(fx->dir), 0);
     tsb_safe_abort(&f); /* twice is harmless */
     tsb_safe_abort(NULL);
+}
+
+/* An embedding program that closed descriptors 0, 1 and 2: the temporary
+ * must not take one of them, or whatever the program then writes to
+ * stdout or stderr lands in the output file. */
+static void test_never_a_standard_descriptor(void **state)
+{
+    fixture *fx = *state;
+    int saved[3];
+    for (int fd = 0; fd < 3; ++fd) saved[fd] = dup(fd);
+    for (int fd = 0; fd < 3; ++fd) assert_true(saved[fd] > 2);
+    for (int closed = 1; closed < 8; ++closed) {
+        for (int fd = 0; fd < 3; ++fd)
+            if (closed & (1 << fd)) close(fd);
+        tsb_safe_file f;
+        tsb_status st = tsb_safe_open(&f, fx->path, NULL);
+        int got = st == TSB_OK ? fileno(f.fp) : -1;
+        if (st == TSB_OK) {
+            tsb_safe_write(&f, "x", 1, NULL);
+            st = tsb_safe_commit(&f, NULL);
+        }
+        /* the closed ones stay closed: the writer leaves them as it
+         * found them */
+        int still_closed = 1;
+        for (int fd = 0; fd < 3; ++fd)
+            if ((closed & (1 << fd)) && fcntl(fd, F_GETFD) != -1) still_closed = 0;
+        for (int fd = 0; fd < 3; ++fd) dup2(saved[fd], fd);
+        assert_int_equal(st, TSB_OK);
+        assert_true(got > 2);
+        assert_true(still_closed);
+        assert_int_equal(count_temps(fx->dir), 0);
+    }
+    for (int fd = 0; fd < 3; ++fd) close(saved[fd]);
 }
 
 static void test_abort_keeps_existing(void **state)
@@ -383,6 +417,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_write_at_any_order, setup, teardown),
         cmocka_unit_test_setup_teardown(test_abort_leaves_nothing, setup, teardown),
         cmocka_unit_test_setup_teardown(test_abort_keeps_existing, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_never_a_standard_descriptor, setup, teardown),
         cmocka_unit_test_setup_teardown(test_missing_directory, setup, teardown),
         cmocka_unit_test(test_under_non_directory),
         cmocka_unit_test_setup_teardown(test_target_not_regular, setup, teardown),

@@ -70,27 +70,93 @@ static void tb_puts(text_buf *t, const char *s)
     while (*s) tb_putc(t, *s++);
 }
 
-/* Appends n bytes of file text: control bytes, '\\' and '"' escaped so
- * that the value stays one printable line; bytes >= 0x80 pass (UTF-8). */
+/* Appends n bytes at once, or none (the text is then cut), so that a
+ * multi-byte character or an escape is never split by the cut; it keeps
+ * room for the "..." that tb_finish puts after a cut. */
+static void tb_putn(text_buf *t, const char *s, size_t n)
+{
+    if (t->cut || t->len + n + 3 >= t->cap) {
+        t->cut = 1;
+        return;
+    }
+    memcpy(t->s + t->len, s, n);
+    t->len += n;
+    t->s[t->len] = '\0';
+}
+
+/* The code point of the valid UTF-8 sequence at s (at most n bytes): its
+ * length, or 0 if the bytes are not one (stray continuation, overlong,
+ * surrogate, beyond U+10FFFF, truncated). */
+static size_t utf8_decode(const unsigned char *s, size_t n, unsigned long *cp)
+{
+    size_t len;
+    unsigned long v, min;
+    if (s[0] < 0x80) { *cp = s[0]; return 1; }
+    else if ((s[0] & 0xe0) == 0xc0) { len = 2; v = s[0] & 0x1fu; min = 0x80; }
+    else if ((s[0] & 0xf0) == 0xe0) { len = 3; v = s[0] & 0x0fu; min = 0x800; }
+    else if ((s[0] & 0xf8) == 0xf0) { len = 4; v = s[0] & 0x07u; min = 0x10000; }
+    else return 0;
+    if (len > n) return 0;
+    for (size_t i = 1; i < len; ++i) {
+        if ((s[i] & 0xc0) != 0x80) return 0;
+        v = v << 6 | (s[i] & 0x3fu);
+    }
+    if (v < min || v > 0x10ffff || (v >= 0xd800 && v <= 0xdfff)) return 0;
+    *cp = v;
+    return len;
+}
+
+/* A code point a terminal shows as itself: not a C0 or C1 control (U+009B
+ * is CSI on many terminals), not a line or paragraph separator, not a
+ * bidirectional control that reorders what follows, not a BOM or a
+ * noncharacter. */
+static int printable(unsigned long cp)
+{
+    if (cp < 0x20 || (cp >= 0x7f && cp <= 0x9f)) return 0;
+    if (cp == 0x200e || cp == 0x200f || cp == 0x2028 || cp == 0x2029) return 0;
+    if ((cp >= 0x202a && cp <= 0x202e) || (cp >= 0x2066 && cp <= 0x2069)) return 0;
+    if (cp == 0xfeff || (cp >= 0xfff9 && cp <= 0xfffb)) return 0;
+    if ((cp >= 0xfdd0 && cp <= 0xfdef) || (cp & 0xfffe) == 0xfffe) return 0;
+    return 1;
+}
+
+/* Appends n bytes of file text as one printable line: valid UTF-8 of
+ * printable characters as it is; '\\' and '"' escaped; \n and \t; other
+ * control or invisible characters as \u00XX (\uXXXX); every byte that is
+ * not part of valid UTF-8 as \xHH. */
 static void tb_escaped(text_buf *t, const char *s, size_t n)
 {
-    static const char hex[] = "0123456789abcdef";
-    for (size_t i = 0; i < n; ++i) {
-        unsigned char c = (unsigned char)s[i];
-        if (c == '\\' || c == '"') {
-            tb_putc(t, '\\');
-            tb_putc(t, (char)c);
-        } else if (c == '\n') {
-            tb_puts(t, "\\n");
-        } else if (c == '\t') {
-            tb_puts(t, "\\t");
-        } else if (c < 0x20 || c == 0x7f) {
-            tb_puts(t, "\\x");
-            tb_putc(t, hex[c >> 4]);
-            tb_putc(t, hex[c & 15]);
-        } else {
-            tb_putc(t, (char)c);
+    const unsigned char *u = (const unsigned char *)s;
+    char esc[16];
+    for (size_t i = 0; i < n;) {
+        unsigned long cp;
+        size_t len = utf8_decode(u + i, n - i, &cp);
+        if (len == 0) {
+            snprintf(esc, sizeof esc, "\\x%02x", u[i]);
+            tb_putn(t, esc, 4);
+            i += 1;
+            continue;
         }
+        if (cp == '\\' || cp == '"') {
+            esc[0] = '\\';
+            esc[1] = (char)cp;
+            tb_putn(t, esc, 2);
+        } else if (cp == '\n') {
+            tb_putn(t, "\\n", 2);
+        } else if (cp == '\t') {
+            tb_putn(t, "\\t", 2);
+        } else if (cp < 0x80 && printable(cp)) {
+            tb_putn(t, s + i, 1);
+        } else if (cp < 0x80) {
+            snprintf(esc, sizeof esc, "\\x%02lx", cp);
+            tb_putn(t, esc, 4);
+        } else if (printable(cp)) {
+            tb_putn(t, s + i, len);
+        } else {
+            int w = snprintf(esc, sizeof esc, cp > 0xffff ? "\\U%08lx" : "\\u%04lx", cp);
+            tb_putn(t, esc, (size_t)w);
+        }
+        i += len;
     }
 }
 
@@ -99,6 +165,9 @@ static void tb_finish(text_buf *t)
 {
     if (!t->cut || t->cap < 4) return;
     size_t at = t->len < t->cap - 4 ? t->len : t->cap - 4;
+    /* never inside a multi-byte character (tb_putn keeps room for the
+     * "..." after file text, so this backs up only after tb_putc) */
+    while (at > 0 && ((unsigned char)t->s[at] & 0xc0) == 0x80) --at;
     memcpy(t->s + at, "...", 4);
     t->len = at + 3;
 }
@@ -789,6 +858,12 @@ static tsb_status read_tiles(part_job *pj)
     return TSB_OK;
 }
 
+static int by_attr_name(const void *a, const void *b)
+{
+    return strcmp(((const tsb_info_attr *)a)->name,
+                  ((const tsb_info_attr *)b)->name);
+}
+
 static tsb_status read_attrs(part_job *pj)
 {
     exr_job *job = pj->job;
@@ -814,6 +889,10 @@ static tsb_status read_attrs(part_job *pj)
         tb_finish(&t);
         pj->out->attr_count = (int)i + 1;
     }
+    /* OpenEXR sorts the raw names; what is shown is the escaped text,
+     * which must read sorted too (a byte >= 0x80 sorts after 'z' raw but
+     * its escape "\\x.." before it) */
+    qsort(pj->out->attrs, (size_t)n, sizeof *pj->out->attrs, by_attr_name);
     return TSB_OK;
 }
 

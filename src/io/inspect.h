@@ -55,8 +55,13 @@ typedef struct tsb_info {
  *   statistics of the values a reader sees: stored value times the
  *   channel's scale (the -1 "no data" of measured tables is negative).
  *   EXR: every part with its attributes (sorted by name, values as text:
- *   shortest round-trip numbers, strings quoted with control characters
- *   escaped, other types "<N bytes>") and channels. Every chunk of every
+ *   shortest round-trip numbers, strings quoted, other types "<N
+ *   bytes>") and channels. Names and strings from the file are printable
+ *   text: valid UTF-8 of printable characters as it is; '\\', '"', \n, \t
+ *   escaped; the other C0 controls and DEL as \xHH; C1 controls (U+009B
+ *   is a terminal's CSI), line separators, bidi controls, BOM and
+ *   noncharacters as \uXXXX; bytes that are not valid UTF-8 as \xHH; a cut text ends in
+ *   "..." on a character boundary. Every chunk of every
  *   part and level is read and decoded, one chunk in memory at a time; the
  *   statistics cover the full-resolution level; deep parts are listed and
  *   their chunks located, but their values are not read (count 0).

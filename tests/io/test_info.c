@@ -283,6 +283,20 @@ static uint32_t test_pixel(int part, int c, int lx, int x, int y)
     }
 }
 
+/* 1 if s is valid UTF-8 (no stray or missing continuation bytes). */
+static int valid_utf8(const char *s)
+{
+    const unsigned char *u = (const unsigned char *)s;
+    while (*u) {
+        int more = *u < 0x80 ? 0 : (*u & 0xe0) == 0xc0 ? 1
+                 : (*u & 0xf0) == 0xe0 ? 2 : (*u & 0xf8) == 0xf0 ? 3 : -1;
+        if (more < 0) return 0;
+        for (++u; more > 0; --more, ++u)
+            if ((*u & 0xc0) != 0x80) return 0;
+    }
+    return 1;
+}
+
 static void test_attrs(exr_context_t ctxt, int part)
 {
     if (part != 0) return;
@@ -294,6 +308,22 @@ static void test_attrs(exr_context_t ctxt, int part)
     dir3.arr[2] = 0.25f;
     EXR_OK(exr_attr_set_string(ctxt, part, "comment",
                                "hello, \"world\"\n\tbye"));
+    /* file text reaches a terminal: valid UTF-8 of printable characters
+     * passes; C1 controls (U+009B is a terminal's CSI), bidi overrides and
+     * invalid bytes (stray, overlong, truncated, surrogate) are escaped */
+    EXR_OK(exr_attr_set_string(ctxt, part, "utf8", "Gr\xc3\xbc\xc3\x9f""e \xe6\x97\xa5 \xe2\x9c\x93 \xf0\x9f\x98\x80"));
+    EXR_OK(exr_attr_set_string(ctxt, part, "csi", "a\xc2\x9b""31mb\xe2\x80\xae""c"));
+    EXR_OK(exr_attr_set_string(ctxt, part, "bad", "\xff\xfe|\xc0\xaf|\xe2\x82|\xed\xa0\x80|\x80"));
+    EXR_OK(exr_attr_set_int(ctxt, part, "n\xc2\x9b\xe6\x97\xa5", 1));
+    {
+        /* cut in the middle of 3-byte characters: the cut text stays
+         * valid UTF-8 */
+        char longtext[3 * 300 + 2];
+        longtext[0] = 'x';
+        for (int i = 0; i < 300; ++i) memcpy(longtext + 1 + 3 * i, "\xe6\x97\xa5", 3);
+        longtext[sizeof longtext - 1] = '\0';
+        EXR_OK(exr_attr_set_string(ctxt, part, "long", longtext));
+    }
     EXR_OK(exr_attr_set_double(ctxt, part, "tsbrdf:c_per_deg", 0.05));
     EXR_OK(exr_attr_set_int(ctxt, part, "answer", -42));
     EXR_OK(exr_attr_set_float(ctxt, part, "big", 3600.0f));
@@ -414,6 +444,17 @@ static void test_exr_multipart(void **state)
     assert_int_equal(p->channels[2].x_sampling, 1);
     assert_attr(p, "comment", "string", "\"hello, \\\"world\\\"\\n\\tbye\"");
     assert_attr(p, "tsbrdf:c_per_deg", "double", "0.05");
+    assert_attr(p, "utf8", "string", "\"Gr\xc3\xbc\xc3\x9f""e \xe6\x97\xa5 \xe2\x9c\x93 \xf0\x9f\x98\x80\"");
+    assert_attr(p, "csi", "string", "\"a\\u009b31mb\\u202ec\"");
+    assert_attr(p, "bad", "string", "\"\\xff\\xfe|\\xc0\\xaf|\\xe2\\x82|\\xed\\xa0\\x80|\\x80\"");
+    assert_attr(p, "n\\u009b\xe6\x97\xa5", "int", "1");
+    {
+        const tsb_info_attr *a = find_attr(p, "long");
+        size_t n = strlen(a->value);
+        assert_true(n > 400 && n < sizeof a->value);
+        assert_string_equal(a->value + n - 3, "...");
+        assert_true(valid_utf8(a->value));
+    }
     assert_attr(p, "answer", "int", "-42");
     assert_attr(p, "big", "float", "3600");
     assert_attr(p, "direction", "v3f", "(1, -0.5, 0.25)");
@@ -753,6 +794,14 @@ static void test_cli_exr(void **state)
     assert_contains(r.out,
                     "    comment (string) \"hello, \\\"world\\\"\\n\\tbye\"\n");
     assert_contains(r.out, "    tsbrdf:c_per_deg (double) 0.05\n");
+    /* nothing on stdout a terminal would act on: no C1 CSI, no bidi
+     * override, no invalid UTF-8 (valid multi-byte text passes) */
+    assert_contains(r.out, "    csi (string) \"a\\u009b31mb\\u202ec\"\n");
+    assert_null(strstr(r.out, "\xc2\x9b"));
+    assert_null(strstr(r.out, "\xe2\x80\xae"));
+    assert_null(strstr(r.out, "\xff"));
+    assert_contains(r.out, "\xe6\x97\xa5 \xe2\x9c\x93");
+    assert_true(valid_utf8(r.out));
     assert_contains(r.out, "  channels:\n"
                            "    f  float  min -18  max 18  zeros 24  "
                            "negative 411  non-finite 3\n"

@@ -402,6 +402,21 @@ typedef enum tsb_sample {
                               through the reader's floor as the bin below) */
 } tsb_sample;
 
+/* What a bin that straddles the horizon holds (some of its points are
+ * above the horizon, some below). Bins wholly above or below are the same
+ * under both rules. */
+typedef enum tsb_horizon {
+    TSB_HORIZON_ABOVE = 0,  /* the mean over the part of the bin above the
+                               horizon, from a finer sampling of that part
+                               (default): a reader is asked only about
+                               pairs above it, and gets the BRDF there    */
+    TSB_HORIZON_POINTS = 1  /* the bin's sample points as for every bin,
+                               those below counting as 0 (the rule of
+                               tsbrdf 0.1): a pair just above the horizon
+                               may read 0, and supersampling pulls the
+                               mean down by up to 7/8                     */
+} tsb_horizon;
+
 /* Options of a bake. All zero means the defaults. */
 typedef struct tsb_bake_options {
     tsb_sample sample;       /* TSB_SAMPLE_CENTRE by default                */
@@ -410,6 +425,7 @@ typedef struct tsb_bake_options {
     int threads;             /* 0: OpenMP's default; else at most 1024     */
     tsb_progress_fn progress;/* may be NULL                                */
     void *progress_user;
+    tsb_horizon horizon;     /* TSB_HORIZON_ABOVE by default               */
 } tsb_bake_options;
 #define TSB_MAX_SUPERSAMPLE 16
 #define TSB_MAX_THREADS 1024

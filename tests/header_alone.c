@@ -4,6 +4,6 @@
 
 int main(void)
 {
-    tsb_bake_options opt = { TSB_SAMPLE_CENTRE, 0, 0, 0, 0 };
+    tsb_bake_options opt = { TSB_SAMPLE_CENTRE, 0, 0, 0, 0, TSB_HORIZON_ABOVE };
     return opt.supersample + (tsb_version() == 0);
 }

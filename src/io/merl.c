@@ -15,6 +15,7 @@
 #include "merl.h"
 
 #include <errno.h>
+#include <float.h>
 #include <fcntl.h>
 #include <math.h>
 #include <stdint.h>
@@ -175,6 +176,7 @@ typedef struct diff_sample {  /* one theta_d sample */
 typedef struct bake_job {
     const tsb_model *model;
     tsb_sample sample;
+    tsb_horizon horizon;
     int n;                    /* sub-points per axis                      */
     const half_sample *half;  /* NH * n, bin-major                        */
     const diff_sample *diff;  /* ND * n                                   */
@@ -198,6 +200,8 @@ static tsb_status check_options(const tsb_bake_options *opt)
     if (opt->supersample < 0 || opt->supersample > TSB_MAX_SUPERSAMPLE)
         return TSB_ERR_RANGE;
     if (opt->threads < 0 || opt->threads > TSB_MAX_THREADS)
+        return TSB_ERR_RANGE;
+    if (opt->horizon != TSB_HORIZON_ABOVE && opt->horizon != TSB_HORIZON_POINTS)
         return TSB_ERR_RANGE;
     return TSB_OK;
 }
@@ -262,6 +266,157 @@ static void add_point_general(const bake_job *job, int i, int j, int k,
     for (int ch = 0; ch < TSB_CHANNELS; ++ch) acc[ch] += rho[ch];
 }
 
+/* ------------------------------------------------------------------ */
+/* Bins that straddle the horizon (TSB_HORIZON_ABOVE).                 */
+/* ------------------------------------------------------------------ */
+
+/* In the MERL frame the pair (theta_h, theta_d, phi_d) is above the
+ * horizon, cos_i > 0 and cos_o >= 0 (tsb_merl_cosines), exactly where
+ *     -X <= cos phi_d < X,   X = cot theta_h cot theta_d,
+ * that is for phi_d in (p, 180 - p] degrees with p = acos(min(X, 1)); all
+ * phi_d when theta_h or theta_d is 0. X falls as either angle grows, so
+ * over a bin it lies between its values at the bin's two far corners. */
+static double horizon_p(double th_deg, double td_deg)
+{
+    if (th_deg <= 0.0 || td_deg <= 0.0) return 0.0;
+    double sh, ch, sd, cd;
+    tsb_sincos_deg(th_deg, &sh, &ch);
+    tsb_sincos_deg(td_deg, &sd, &cd);
+    double x = (ch * cd) / (sh * sd);
+    return x >= 1.0 ? 0.0 : acos(x) / TSB_DEG;
+}
+
+/* 1 if bin k of a row whose p lies within [p_near, p_far] (the values at
+ * the row's nearest and farthest corners) may have points on both sides
+ * of the horizon: the exact test is finer (straddle_value); this one only
+ * rules bins out, at the cost of two comparisons. */
+static int may_straddle(int k, double p_near, double p_far)
+{
+    if (k >= p_far && k + 1 <= 180.0 - p_far) return 0;  /* wholly above */
+    if (k + 1 <= p_near || k >= 180.0 - p_near) return 0; /* wholly below */
+    return 1;
+}
+
+#define STRADDLE_SPLIT 4 /* per axis: 4 theta_h x 4 theta_d x 4 phi_d */
+
+/* One (theta_h, theta_d) sub-sample of a row of bins, with what every
+ * phi_d of it shares: the horizon's p, D, F, the sines and cosines. */
+typedef struct straddle_sample {
+    double th, td, p, sh, ch, sd, cd, D, F[TSB_CHANNELS];
+} straddle_sample;
+
+/* The sub-sample at index-space position (i + u, j + v) of row (i, j). */
+static void straddle_sample_at(const tsb_model *m, int i, int j, double u,
+                               double v, straddle_sample *x)
+{
+    x->th = theta_h_deg(i + u);
+    x->td = j + v;
+    x->p = horizon_p(x->th, x->td);
+    tsb_sincos_deg(x->th, &x->sh, &x->ch);
+    tsb_sincos_deg(x->td, &x->sd, &x->cd);
+    x->D = tsb_facet_D(m->mat.c, x->th);   /* alpha = theta_h, eq. (5) */
+    tsb_model_fresnel3(m, x->cd, x->F);     /* psi' = theta_d, eq. (7) */
+}
+
+/* The 4 x 4 sub-samples of the row (i, j), made when its first
+ * straddling bin needs them and shared by the others. */
+typedef struct straddle_row {
+    int ready;
+    straddle_sample at[STRADDLE_SPLIT * STRADDLE_SPLIT];
+} straddle_row;
+
+/* rho at phi_d (degrees) of a sub-sample: the bake's own factored path (D
+ * from theta_h, F from theta_d, q from the cosines, as add_row) on the
+ * vector path, the model's evaluator on the paper path. 0 below the
+ * horizon. */
+static void straddle_point(const tsb_model *m, const straddle_sample *x,
+                           double pd, double rho[TSB_CHANNELS])
+{
+    double ci, co;
+    rho[0] = rho[1] = rho[2] = 0.0;
+    /* cos phi_d in radians: no exact multiples of 90 are needed inside
+     * the interval, and it is the cost that matters here */
+    tsb_merl_cosines(x->ch, x->sh, x->cd, x->sd, cos(pd * TSB_DEG), &ci, &co);
+    if (!(ci > 0.0) || !(co >= 0.0)) return;
+    if (m->path != TSB_PATH_VECTOR) {
+        tsb_vec3 w_in, w_out;
+        tsb_merl_dirs(x->th, x->td, pd, &w_in, &w_out);
+        if (!(w_in.z > 0.0) || !(w_out.z >= 0.0) ||
+            (tsb_eval(m, w_in, w_out, rho) != TSB_OK &&
+             !(rho[0] > 0.0 || rho[1] > 0.0 || rho[2] > 0.0)))
+            rho[0] = rho[1] = rho[2] = 0.0;
+        return;
+    }
+    int divergent;
+    double q = tsb_q_of(ci < co ? ci : co, ci < co ? co : ci, 2.0 * x->ch / x->cd,
+                        (m->mat.effects & TSB_EFFECT_MASKING) != 0, &divergent);
+    if (divergent) return;
+    tsb_model_combine(m, x->F, x->D, q, rho);
+}
+
+/* Adds sub-sample x's share of bin k: the phi_d interval of the bin above
+ * the horizon, at STRADDLE_SPLIT midpoints, weighted by its length. Sets
+ * *full to 0 if the interval is not the whole bin. */
+static void straddle_add(const tsb_model *m, const straddle_sample *x, int k,
+                         double sum[TSB_CHANNELS], double *weight, int *full)
+{
+    const int s = STRADDLE_SPLIT;
+    double lo = k > x->p ? k : x->p;
+    double hi = k + 1 < 180.0 - x->p ? k + 1 : 180.0 - x->p;
+    if (!(hi > lo)) {
+        *full = 0;
+        return;
+    }
+    if (lo > k || hi < k + 1) *full = 0;
+    double len = hi - lo;
+    for (int c = 0; c < s; ++c) {
+        double v[TSB_CHANNELS];
+        straddle_point(m, x, lo + (c + 0.5) * len / s, v);
+        for (int q = 0; q < TSB_CHANNELS; ++q) sum[q] += v[q] * len;
+    }
+    *weight += len * s;
+}
+
+/* The mean of rho over the part of bin (i, j, k) above the horizon, in
+ * index space like every bin's sampling: theta_h and theta_d at the
+ * centres of 4 sub-intervals each, and for each such pair phi_d at 4
+ * midpoints of the part of the bin's phi_d interval that lies above the
+ * horizon (found exactly, horizon_p). The part above always reaches the
+ * bin's corner of smallest theta_h and theta_d (p grows with both); where
+ * it is a sliver there that the 4 x 4 grid misses, the same grid is laid
+ * over a corner box 4, 16, ... times smaller until it is found (down to
+ * 1e-6 of the bin), so that a pair above the horizon does not read 0.
+ * Returns 0 and leaves rho alone when the bin is wholly above or below
+ * after all: the usual rule then stands, byte for byte. */
+static int straddle_value(const tsb_model *m, straddle_row *r, int i, int j,
+                          int k, double rho[TSB_CHANNELS])
+{
+    const int s = STRADDLE_SPLIT;
+    double sum[TSB_CHANNELS] = { 0.0, 0.0, 0.0 }, weight = 0.0;
+    int full = 1;
+    if (!r->ready) {
+        for (int a = 0; a < s; ++a)
+            for (int b = 0; b < s; ++b)
+                straddle_sample_at(m, i, j, (a + 0.5) / s, (b + 0.5) / s,
+                                   &r->at[a * s + b]);
+        r->ready = 1;
+    }
+    for (int n = 0; n < s * s; ++n) straddle_add(m, &r->at[n], k, sum, &weight, &full);
+    for (double box = 1.0 / s; !(weight > 0.0) && box > 1e-6; box /= s) {
+        full = 0;
+        for (int a = 0; a < s; ++a) {
+            for (int b = 0; b < s; ++b) {
+                straddle_sample x;
+                straddle_sample_at(m, i, j, box * (a + 0.5) / s, box * (b + 0.5) / s, &x);
+                straddle_add(m, &x, k, sum, &weight, &full);
+            }
+        }
+    }
+    if (full || !(weight > 0.0)) return 0;
+    for (int c = 0; c < TSB_CHANNELS; ++c) rho[c] = sum[c] / weight;
+    return 1;
+}
+
 /* Reports a finished unit of work (a slab; a row of one when
  * supersampling makes slabs slow); called by whichever thread finished
  * it, one at a time, so the fraction only grows. */
@@ -308,11 +463,28 @@ static void bake_slab(bake_job *job, int i, double *out, size_t stride)
                 }
             }
         }
+        if (job->horizon == TSB_HORIZON_ABOVE) {
+            straddle_row sr;
+            sr.ready = 0;
+            double p_near = horizon_p(theta_h_deg(i), j);
+            double p_far = horizon_p(theta_h_deg(i + 1), j + 1);
+            for (int k = 0; k < NP; ++k) {
+                double rho[TSB_CHANNELS];
+                if (!may_straddle(k, p_near, p_far) ||
+                    !straddle_value(job->model, &sr, i, j, k, rho))
+                    continue;
+                for (int ch = 0; ch < TSB_CHANNELS; ++ch)
+                    acc[ch * NP + k] = n == 1 ? rho[ch] : rho[ch] * points;
+            }
+        }
         double *row = out + (size_t)j * NP;
         for (int ch = 0; ch < TSB_CHANNELS; ++ch) {
             for (int k = 0; k < NP; ++k) {
                 double rho = n == 1 ? acc[ch * NP + k] : acc[ch * NP + k] / points;
-                row[(size_t)ch * stride + (size_t)k] = rho / merl_scale[ch];
+                /* beyond the range of a double (never at these sample
+                 * points): the largest one, as the evaluators give */
+                double v = rho / merl_scale[ch];
+                row[(size_t)ch * stride + (size_t)k] = v <= DBL_MAX ? v : DBL_MAX;
             }
         }
         if (job->units > NH) unit_done(job);
@@ -449,7 +621,7 @@ static tsb_status run_bake(bake_job *job, const tsb_bake_options *opt)
 }
 
 static const tsb_bake_options default_options = {
-    TSB_SAMPLE_CENTRE, 0, 0, NULL, NULL
+    TSB_SAMPLE_CENTRE, 0, 0, NULL, NULL, TSB_HORIZON_ABOVE
 };
 
 /* Checks everything and sets up a job (no allocation yet). */
@@ -464,6 +636,7 @@ static tsb_status start_job(bake_job *job, const tsb_model *model,
     memset(job, 0, sizeof *job);
     job->model = model;
     job->sample = (*opt)->sample;
+    job->horizon = (*opt)->horizon;
     job->n = (*opt)->supersample > 1 ? (*opt)->supersample : 1;
     job->progress = (*opt)->progress;
     job->progress_user = (*opt)->progress_user;

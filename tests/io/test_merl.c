@@ -21,6 +21,12 @@ static const double scale[3] = { TSB_MERL_SCALE_R, TSB_MERL_SCALE_G,
 
 /* make_model(): the shared copper-like material (test_model_copper.h). */
 
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
 static double *new_table(void)
 {
     double *t = malloc(sizeof *t * TSB_MERL_VALUES);
@@ -233,13 +239,15 @@ static double compare_with_eval(const tsb_model *m, const double *t,
 }
 
 /* Bakes the model with the given sampling and checks the table against
- * tsb_eval at every stride-th bin to 1e-13 (the worst seen is ~8e-15). */
+ * tsb_eval at every stride-th bin to 1e-13 (the worst seen is ~8e-15).
+ * The point rule for every bin (TSB_HORIZON_POINTS): what the default
+ * does at bins that straddle the horizon is tested below. */
 static void check_bake(double *t, unsigned effects, tsb_path path,
                        tsb_sample sample, int stride)
 {
     tsb_model m;
     make_model(&m, effects, path);
-    tsb_bake_options o = { sample, 1, 2, NULL, NULL };
+    tsb_bake_options o = { sample, 1, 2, NULL, NULL, TSB_HORIZON_POINTS };
     assert_int_equal(tsb_merl_bake(&m, &o, t), TSB_OK);
     double worst = compare_with_eval(&m, t, sample, stride);
     if (!(worst <= 1e-13)) {
@@ -283,8 +291,9 @@ static void test_bake_paper_path(void **state)
     free(t);
 }
 
-/* Bins whose sample is below the horizon (cos psi <= 0 or cos th < 0) are
- * exactly 0 in every channel, whatever the effects. */
+/* Under the point rule, bins whose sample is below the horizon (cos psi
+ * <= 0 or cos th < 0) are exactly 0 in every channel, whatever the
+ * effects. (The default fills those that straddle the horizon: below.) */
 static void test_below_horizon_zero(void **state)
 {
     (void)state;
@@ -294,7 +303,7 @@ static void test_below_horizon_zero(void **state)
         for (size_t e = 0; e < sizeof effects / sizeof effects[0]; ++e) {
             tsb_model m;
             make_model(&m, effects[e], TSB_PATH_VECTOR);
-            tsb_bake_options o = { (tsb_sample)s, 0, 0, NULL, NULL };
+            tsb_bake_options o = { (tsb_sample)s, 0, 0, NULL, NULL, TSB_HORIZON_POINTS };
             assert_int_equal(tsb_merl_bake(&m, &o, t), TSB_OK);
             long below = 0, grazing_in = 0;
             for (int i = 0; i < 90; ++i)
@@ -326,7 +335,8 @@ static void test_supersample_mean(void **state)
     double *t = new_table();
     tsb_model m;
     make_model(&m, TSB_EFFECTS_ALL, TSB_PATH_VECTOR);
-    tsb_bake_options o = { TSB_SAMPLE_CENTRE, 2, 0, NULL, NULL };
+    /* the point rule: each bin the mean of its 8 points */
+    tsb_bake_options o = { TSB_SAMPLE_CENTRE, 2, 0, NULL, NULL, TSB_HORIZON_POINTS };
     assert_int_equal(tsb_merl_bake(&m, &o, t), TSB_OK);
     tsb_rng rng = { 20240611u };
     for (int trial = 0; trial < 3000; ++trial) {
@@ -360,7 +370,7 @@ static void test_threads_bit_identical(void **state)
     tsb_model m;
     make_model(&m, TSB_EFFECTS_ALL, TSB_PATH_VECTOR);
     double *ref = new_table(), *t = new_table();
-    tsb_bake_options o = { TSB_SAMPLE_CENTRE, 0, 1, NULL, NULL };
+    tsb_bake_options o = { TSB_SAMPLE_CENTRE, 0, 1, NULL, NULL, TSB_HORIZON_ABOVE };
     assert_int_equal(tsb_merl_bake(&m, &o, ref), TSB_OK);
     const int threads[] = { 2, 3, 0, 1024 };
     for (size_t n = 0; n < sizeof threads / sizeof threads[0]; ++n) {
@@ -386,12 +396,14 @@ static void test_option_range_errors(void **state)
     make_model(&m, TSB_EFFECTS_ALL, TSB_PATH_VECTOR);
     double dummy = 0.0; /* never written: options are checked first */
     const tsb_bake_options bad[] = {
-        { TSB_SAMPLE_CENTRE, -1, 0, NULL, NULL },
-        { TSB_SAMPLE_CENTRE, 17, 0, NULL, NULL },
-        { TSB_SAMPLE_CENTRE, 0, -1, NULL, NULL },
-        { TSB_SAMPLE_CENTRE, 0, 1025, NULL, NULL },
-        { (tsb_sample)2, 0, 0, NULL, NULL },
-        { (tsb_sample)-1, 0, 0, NULL, NULL },
+        { TSB_SAMPLE_CENTRE, -1, 0, NULL, NULL, TSB_HORIZON_ABOVE },
+        { TSB_SAMPLE_CENTRE, 17, 0, NULL, NULL, TSB_HORIZON_ABOVE },
+        { TSB_SAMPLE_CENTRE, 0, -1, NULL, NULL, TSB_HORIZON_ABOVE },
+        { TSB_SAMPLE_CENTRE, 0, 1025, NULL, NULL, TSB_HORIZON_ABOVE },
+        { (tsb_sample)2, 0, 0, NULL, NULL, TSB_HORIZON_ABOVE },
+        { (tsb_sample)-1, 0, 0, NULL, NULL, TSB_HORIZON_ABOVE },
+        { TSB_SAMPLE_CENTRE, 0, 0, NULL, NULL, (tsb_horizon)2 },
+        { TSB_SAMPLE_CENTRE, 0, 0, NULL, NULL, (tsb_horizon)-1 },
     };
     char dir[] = "/tmp/tsb_merl_XXXXXX";
     assert_non_null(mkdtemp(dir));
@@ -581,7 +593,7 @@ static void test_bake_file_equals_bake_write(void **state)
     long sa, sb;
     unsigned char *a = slurp(other, &sa);
     for (size_t n = 0; n < 3; ++n) {
-        tsb_bake_options o = { TSB_SAMPLE_CENTRE, 0, threads[n], NULL, NULL };
+        tsb_bake_options o = { TSB_SAMPLE_CENTRE, 0, threads[n], NULL, NULL, TSB_HORIZON_ABOVE };
         tsb_diag d;
         assert_int_equal(tsb_merl_bake_file(&m, &o, fx->path, &d), TSB_OK);
         unsigned char *b = slurp(fx->path, &sb);
@@ -704,7 +716,7 @@ static void test_progress_reaches_one(void **state)
     make_model(&m, TSB_EFFECTS_ALL, TSB_PATH_VECTOR);
     double *t = new_table();
     progress_log p = new_log(0, 0);
-    tsb_bake_options o = { TSB_SAMPLE_CENTRE, 0, 2, record, &p };
+    tsb_bake_options o = { TSB_SAMPLE_CENTRE, 0, 2, record, &p, TSB_HORIZON_ABOVE };
     assert_int_equal(tsb_merl_bake(&m, &o, t), TSB_OK);
     assert_int_equal(p.calls, 90); /* once per theta_h slab */
     assert_true(p.monotone && p.in_range);
@@ -728,7 +740,7 @@ static void test_cancel_bake(void **state)
     double *t = new_table();
     for (int threads = 1; threads <= 2; ++threads) {
         progress_log p = new_log(1, 0);
-        tsb_bake_options o = { TSB_SAMPLE_CENTRE, 0, threads, record, &p };
+        tsb_bake_options o = { TSB_SAMPLE_CENTRE, 0, threads, record, &p, TSB_HORIZON_ABOVE };
         assert_int_equal(tsb_merl_bake(&m, &o, t), TSB_ERR_CANCELLED);
         assert_int_equal(p.calls, 1); /* no call after the cancel */
         /* Cancelling at the very end still reports the cancel. */
@@ -737,7 +749,7 @@ static void test_cancel_bake(void **state)
     }
     /* A cancel stops a slow bake early: supersample 16 would take minutes. */
     progress_log p = new_log(1, 0);
-    tsb_bake_options o = { TSB_SAMPLE_CENTRE, 16, 2, record, &p };
+    tsb_bake_options o = { TSB_SAMPLE_CENTRE, 16, 2, record, &p, TSB_HORIZON_ABOVE };
     assert_int_equal(tsb_merl_bake(&m, &o, t), TSB_ERR_CANCELLED);
     free(t);
 }
@@ -756,7 +768,7 @@ static void test_cancel_bake_file(void **state)
         for (size_t s = 0; s < 3; ++s) {
             for (int threads = 1; threads <= 2; ++threads) {
                 progress_log p = new_log(stops[s][0], stops[s][1]);
-                tsb_bake_options o = { TSB_SAMPLE_CENTRE, 0, threads, record, &p };
+                tsb_bake_options o = { TSB_SAMPLE_CENTRE, 0, threads, record, &p, TSB_HORIZON_ABOVE };
                 assert_int_equal(tsb_merl_bake_file(&m, &o, fx->path, NULL),
                                  TSB_ERR_CANCELLED);
                 assert_dir_clean(fx->dir, existing);
@@ -803,7 +815,7 @@ static void test_file_errors(void **state)
     tsb_diag d;
     /* bake_file fails before it bakes: the progress is never called. */
     progress_log p = new_log(0, 0);
-    tsb_bake_options o = { TSB_SAMPLE_CENTRE, 0, 0, record, &p };
+    tsb_bake_options o = { TSB_SAMPLE_CENTRE, 0, 0, record, &p, TSB_HORIZON_ABOVE };
     assert_int_equal(tsb_merl_bake_file(&m, &o, path, &d), TSB_ERR_IO);
     assert_int_equal(p.calls, 0);
     assert_non_null(strstr(d.message, "cannot create '"));
@@ -838,6 +850,157 @@ static void test_read_refuses_non_regular(void **state)
     assert_int_equal(tsb_merl_read(fx->dir, &t, &d), TSB_ERR_IO);
     assert_non_null(strstr(d.message, "Is a directory"));
     unlink(path);
+}
+
+/* ------------------------------------------------------- the horizon */
+
+/* A direction uniform in solid angle over the upper hemisphere. */
+static void uniform_dir(tsb_rng *rng, double *theta, double *phi, tsb_vec3 *v)
+{
+    double z = tsb_rng_unit(rng), p = 2.0 * M_PI * tsb_rng_unit(rng);
+    double r = sqrt(1.0 - z * z);
+    *theta = acos(z);
+    *phi = p;
+    v->x = r * cos(p);
+    v->y = r * sin(p);
+    v->z = z;
+}
+
+/* What MERL's nearest-bin reader returns for 10^5 pairs uniform in solid
+ * angle, both directions above the horizon, against the model: how many
+ * read 0 where the model is > 0, and the 99th percentile of the relative
+ * error (over pairs with the model > 0). */
+static void reader_errors(const double *t, const tsb_model *m, int *zeros,
+                          double *p99)
+{
+    enum { PAIRS = 100000 };
+    static double rel[PAIRS * 3];
+    size_t nrel = 0;
+    tsb_rng rng = { 1402u };
+    *zeros = 0;
+    for (int n = 0; n < PAIRS; ++n) {
+        double ti, pi_, to, po, got[3], want[3];
+        tsb_vec3 wi, wo;
+        uniform_dir(&rng, &ti, &pi_, &wi);
+        uniform_dir(&rng, &to, &po, &wo);
+        if (!(wi.z > 0.0) || !(wo.z > 0.0)) continue;
+        tsb_merl_lookup(t, ti, pi_, to, po, got);
+        if (tsb_eval(m, wi, wo, want) != TSB_OK) continue;
+        int zero = 0;
+        for (int c = 0; c < 3; ++c) {
+            if (!(want[c] > 0.0)) continue;
+            if (got[c] == 0.0 && !zero && getenv("TSB_TEST_VERBOSE")) {
+                double th, ph, td, pd;
+                int bi, bj, bk;
+                tsb_merl_half_diff(ti, pi_, to, po, &th, &ph, &td, &pd);
+                tsb_merl_bins(th, td, pd, &bi, &bj, &bk);
+                print_message("zero at cos %g %g: th %.9g td %.9g pd %.9g deg, bin %d %d %d\n",
+                              wi.z, wo.z, th / M_PI * 180, td / M_PI * 180, pd / M_PI * 180,
+                              bi, bj, bk);
+            }
+            if (got[c] == 0.0) zero = 1;
+            rel[nrel++] = fabs(got[c] - want[c]) / want[c];
+        }
+        *zeros += zero;
+    }
+    qsort(rel, nrel, sizeof rel[0], cmp_double);
+    *p99 = rel[(size_t)(0.99 * (double)nrel)];
+}
+
+/* A bin that straddles the horizon holds the mean over its part above it
+ * (the default): no pair above the horizon reads 0 where the model is >
+ * 0, and supersampling is no worse than bin centres at the 99th
+ * percentile. The rule before (TSB_HORIZON_POINTS) fails both. */
+static void test_horizon_bins_above(void **state)
+{
+    (void)state;
+    tsb_model m;
+    make_model(&m, TSB_EFFECTS_ALL, TSB_PATH_VECTOR);
+    double *t = new_table();
+    int zeros[2][3];
+    double p99[2][3];
+    for (int rule = 0; rule < 2; ++rule) {
+        for (int n = 1; n <= 3; ++n) {
+            tsb_bake_options o = { TSB_SAMPLE_CENTRE, n, 0, NULL, NULL,
+                                   rule ? TSB_HORIZON_POINTS : TSB_HORIZON_ABOVE };
+            assert_int_equal(tsb_merl_bake(&m, &o, t), TSB_OK);
+            reader_errors(t, &m, &zeros[rule][n - 1], &p99[rule][n - 1]);
+            print_message("[  HORIZON ] %s, supersample %d: %d pairs read 0, p99 %.4g\n",
+                          rule ? "points" : "above", n, zeros[rule][n - 1],
+                          p99[rule][n - 1]);
+        }
+    }
+    /* supersampling averages: at the 99th percentile it is as good as
+     * the bin centres to within 1 % (0.4 % seen), where before it was
+     * 3.3 times worse */
+    for (int n = 0; n < 3; ++n) {
+        assert_int_equal(zeros[0][n], 0);
+        assert_true(p99[0][n] <= p99[0][0] * 1.01);
+        assert_true(p99[0][n] < p99[1][0]);
+    }
+    /* the old rule: zeros, and supersampling worse than centres */
+    assert_true(zeros[1][0] > 0);
+    assert_true(p99[1][1] > p99[1][0]);
+    free(t);
+}
+
+/* p of the horizon at (theta_h, theta_d) in degrees, in long double: the
+ * pair is above it for phi_d in (p, 180 - p] (cot theta_h cot theta_d =
+ * cos p). */
+static long double horizon_p_ld(long double th, long double td)
+{
+    if (th <= 0 || td <= 0) return 0;
+    long double x = 1.0L / tanl(th * (M_PI / 180.0L)) / tanl(td * (M_PI / 180.0L));
+    if (td >= 90 || th >= 90) x = 0;
+    return x >= 1 ? 0 : acosl(x) * (180.0L / M_PI);
+}
+
+/* Bins wholly above or wholly below the horizon hold the same bytes under
+ * both rules: only straddling bins change. Which bins straddle is decided
+ * here exactly, from p at the bin's corners (p grows with theta_h and
+ * theta_d), with a margin of 1e-9 degree for rounding. */
+static void test_horizon_only_straddling_change(void **state)
+{
+    (void)state;
+    tsb_model m;
+    make_model(&m, TSB_EFFECTS_ALL, TSB_PATH_VECTOR);
+    double *above = new_table(), *points = new_table();
+    for (int n = 1; n <= 2; ++n) {
+        tsb_bake_options o = { TSB_SAMPLE_CENTRE, n, 0, NULL, NULL, TSB_HORIZON_ABOVE };
+        assert_int_equal(tsb_merl_bake(&m, &o, above), TSB_OK);
+        o.horizon = TSB_HORIZON_POINTS;
+        assert_int_equal(tsb_merl_bake(&m, &o, points), TSB_OK);
+        long changed = 0, straddling = 0;
+        for (int i = 0; i < 90; ++i)
+            for (int j = 0; j < 90; ++j) {
+                long double r0 = i / 90.0L, r1 = (i + 1) / 90.0L;
+                long double p_near = horizon_p_ld(r0 * r0 * 90, j);
+                long double p_far = horizon_p_ld(r1 * r1 * 90, j + 1);
+                for (int k = 0; k < 180; ++k) {
+                    const long double e = 1e-9L;
+                    int wholly_above = k >= p_far - e && k + 1 <= 180 - p_far + e;
+                    int wholly_below = k + 1 <= p_near + e || k >= 180 - p_near - e;
+                    int straddles = !wholly_above && !wholly_below;
+                    straddling += straddles;
+                    size_t idx = index_of(i, j, k);
+                    int same = above[idx] == points[idx] &&
+                               above[idx + CELLS] == points[idx + CELLS] &&
+                               above[idx + 2 * CELLS] == points[idx + 2 * CELLS];
+                    changed += !same;
+                    if (!same && !straddles) {
+                        print_error("bin %d %d %d changed but does not straddle "
+                                    "(p %.12Lg .. %.12Lg)\n", i, j, k, p_near, p_far);
+                        fail();
+                    }
+                }
+            }
+        print_message("[  HORIZON ] supersample %d: %ld of %ld straddling bins "
+                      "changed, no other\n", n, changed, straddling);
+        assert_true(changed > 1000);
+        assert_true(changed <= straddling);
+    }
+    free(above);
+    free(points);
 }
 
 /* ---------------------------------------------------------------- lookup */
@@ -963,6 +1126,8 @@ int main(void)
         cmocka_unit_test(test_bins_rules),
         cmocka_unit_test(test_lookup),
         FILE_TEST(test_read_refuses_non_regular),
+        cmocka_unit_test(test_horizon_bins_above),
+        cmocka_unit_test(test_horizon_only_straddling_change),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -4,7 +4,9 @@
 # made by the build before the layers of issue 9: 4752571), for bake,
 # lobes, slice, eval, albedo and plot on a few materials. A change that
 # means to change an output updates the sums in the same commit and says why
-# (--write makes them anew).
+# (--write makes them anew). Renewed since: the four bakes, when bins that
+# straddle the horizon became the mean over their part above it (issue 13;
+# `--horizon points` gives the bytes before).
 set -eu
 tsbrdf=$1 sums=$2 mode=${3:-check}
 dir=$(mktemp -d "${TMPDIR:-/tmp}/tsb_same.XXXXXX")

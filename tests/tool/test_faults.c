@@ -14,7 +14,10 @@
  *     runs under RLIMIT_AS = 512 MiB, where a 16384^2 image (4 GiB) or a
  *     1024-part file could not even be allocated;
  *   - peak memory: the MERL bake and a 90-part 256 x 256 FLOAT lobe file
- *     stay within twice the size of the file they write (ru_maxrss).
+ *     stay within twice the size of the file they write (ru_maxrss); a
+ *     compressed lobe or slice file, at any --threads (up to 1024, more
+ *     threads than units of work), within twice its size or 64 MiB,
+ *     whichever is larger.
  * The tests run as root in CI; where mount(2) is refused (EPERM in some
  * sandboxes) the tmpfs cases are skipped with a message, never passed.
  * Under $TSB_CLI_WRAPPER (valgrind) or AddressSanitizer the address-space
@@ -1058,9 +1061,11 @@ static void measure(const char *const *args, const char *err_path,
     *peak = got[1];
 }
 
-/* The run succeeds, and its peak RSS is at most twice its output. */
-static void memory_case(fixture *f, const char *what, const char *output,
-                        const char *const *args)
+/* The run succeeds, and its peak RSS is at most twice its output, or
+ * floor bytes if that is larger. */
+static void memory_case_floor(fixture *f, const char *what,
+                              const char *output, long long floor,
+                              const char *const *args)
 {
     char err_path[640];
     long long peak, size;
@@ -1080,25 +1085,42 @@ static void memory_case(fixture *f, const char *what, const char *output,
                   "(%.3f x)\n", what, peak / 1e6, size / 1e6,
                   (double)peak / (double)size);
     assert_true(size > 0);
-    if (peak > 2 * size) {
-        print_error("%s: peak RSS %lld bytes > 2 x the output (%lld)\n",
-                    what, peak, size);
+    if (peak > 2 * size && peak > floor) {
+        print_error("%s: peak RSS %lld bytes > 2 x the output (%lld) and > "
+                    "%lld\n", what, peak, size, floor);
         fail();
     }
     remove(output);
+}
+
+static void memory_case(fixture *f, const char *what, const char *output,
+                        const char *const *args)
+{
+    memory_case_floor(f, what, output, 0, args);
+}
+
+#define MEMORY_FLOOR (64LL << 20)
+
+/* Peak RSS under which nothing is measured (see test_peak_memory). */
+static int memory_skipped(void)
+{
+    const char *w = getenv("TSB_CLI_WRAPPER");
+    if (TSB_ASAN || (w && *w)) {
+        print_message("[  SKIP    ] peak RSS under %s measures the tool, not "
+                      "the program\n",
+                      TSB_ASAN ? "AddressSanitizer" : "TSB_CLI_WRAPPER");
+        return 1;
+    }
+    return 0;
 }
 
 static void test_peak_memory(void **state)
 {
     fixture *f = *state;
     char table[640], lobes[640], *psi;
-    const char *w = getenv("TSB_CLI_WRAPPER");
 
     /* (cmocka's skip() is not marked noreturn: allocate after it.) */
-    if (TSB_ASAN || (w && *w)) {
-        print_message("[  SKIP    ] peak RSS under %s measures the tool, not "
-                      "the program\n",
-                      TSB_ASAN ? "AddressSanitizer" : "TSB_CLI_WRAPPER");
+    if (memory_skipped()) {
         skip();
         return;
     }
@@ -1115,6 +1137,60 @@ static void test_peak_memory(void **state)
                 ARGS("lobes", "-o", lobes, "--psi", psi, "--size", "256",
                      "--threads", "90"));
     free(psi);
+}
+
+/* Compressed files keep a compressor per thread, with scratch several
+ * times a unit of work (PIZ: about 2 MiB), so the threads and units in
+ * flight are bounded by a memory budget: max(2 x the output, 64 MiB),
+ * at any --threads and compression. 90 threads, one unit per part: the
+ * most that have work. */
+static void test_peak_memory_compressed(void **state)
+{
+    fixture *f = *state;
+    static const char *const names[] = { "piz", "zip", "zips", "rle" };
+    char lobes[640], what[128], *psi, *phi;
+
+    if (memory_skipped()) {
+        skip();
+        return;
+    }
+    psi = number_list(90, 0, 1);
+    phi = number_list(90, 0, 2);
+    snprintf(lobes, sizeof lobes, "%s/lobes.exr", f->dir);
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i) {
+        snprintf(what, sizeof what, "lobes, 90 psi, 256, %s, --threads 90",
+                 names[i]);
+        memory_case_floor(f, what, lobes, MEMORY_FLOOR,
+                          ARGS("lobes", "-o", lobes, "--psi", psi, "--size",
+                               "256", "--compression", names[i],
+                               "--threads", "90"));
+    }
+    for (size_t i = 0; i < 2; ++i) {
+        snprintf(what, sizeof what, "slice, 90 phi_d, %s, --threads 64",
+                 names[i]);
+        memory_case_floor(f, what, lobes, MEMORY_FLOOR,
+                          ARGS("slice", "-o", lobes, "--phi-d", phi,
+                               "--compression", names[i], "--threads", "64"));
+    }
+    memory_case_floor(f, "slice, 90 phi_d, none, --threads 64", lobes,
+                      MEMORY_FLOOR,
+                      ARGS("slice", "-o", lobes, "--phi-d", phi,
+                           "--threads", "64"));
+    /* More threads than units: as many as there are units, no more. */
+    memory_case_floor(f, "lobes, 90 psi, 256, piz, --threads 1024", lobes,
+                      MEMORY_FLOOR,
+                      ARGS("lobes", "-o", lobes, "--psi", psi, "--size",
+                           "256", "--compression", "piz", "--threads",
+                           "1024"));
+    /* The widest rows: one PIZ chunk (32 rows) is 8 MiB of pixels and its
+     * compressor needs about four times that. */
+    memory_case_floor(f, "slice, 8 phi_d, 16384 x 64, piz, --threads 1024",
+                      lobes, MEMORY_FLOOR,
+                      ARGS("slice", "-o", lobes, "--phi-d",
+                           "0,20,40,60,80,100,120,140", "--size", "16384x64",
+                           "--compression", "piz", "--threads", "1024"));
+    free(psi);
+    free(phi);
 }
 
 #define T(fn) cmocka_unit_test_setup_teardown(fn, setup, teardown)
@@ -1153,6 +1229,7 @@ int main(void)
         T(test_bounds_library),
         T(test_stdin_line_too_long),
         T(test_peak_memory),
+        T(test_peak_memory_compressed),
     };
     signal(SIGPIPE, SIG_IGN); /* a program that stops reading its input */
     return cmocka_run_group_tests(tests, NULL, NULL);

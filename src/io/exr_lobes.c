@@ -21,8 +21,22 @@
  *     pwrite (see "Scheduling" below). Evaluation and compression run in
  *     parallel, OpenEXR's bookkeeping in sequence; a chunk's bytes depend
  *     on nothing but its pixels, so the file is the same for every number
- *     of threads. Memory is two or three units per thread, whatever the
- *     number of parts.
+ *     of threads.
+ *   - Memory: what is in flight is bounded by the work there is and by a
+ *     budget. Each thread costs its buffers and encode pipeline (for PIZ
+ *     and ZIP, OpenEXR's scratch is several times a chunk: PIZ alone
+ *     keeps 2 MiB of Huffman tables per thread), each slot one unit of
+ *     uncompressed bytes (the most a compressed unit can take). The rule:
+ *     threads x thread cost + slots x unit <= max(64 MiB, 2 x the
+ *     expected output) - the program's baseline, where the expected
+ *     output is the file's size without compression and 0 with it (a
+ *     compressed size is known only at the end), so that the peak stays
+ *     within twice the file or 64 MiB, whichever is larger. Within that,
+ *     the threads are as many as asked but never more than the units, with
+ *     one slot each plus a spare, and then up to 2 x threads + 1 slots
+ *     (never more than the units); at least one thread and one slot
+ *     whatever the budget (plan_memory()). Uncompressed output at two
+ *     threads is never held back: its budget is the file's own size.
  *   - OpenEXR's error handler prints to stderr by default; ours stays
  *     silent. It cannot record OpenEXR's detailed text either: in 3.1.5
  *     the only way from a context to our data, exr_get_user_data(), takes
@@ -543,8 +557,11 @@ static tsb_status encode_chunk(exr_job *job, worker *w, unit_slot *s,
 /* No thread waits for a turn, so a thread the system pauses stalls     */
 /* nobody (OpenMP's ordered construct made the others spin behind it); */
 /* a thread waits only when every slot is full, which bounds memory to  */
-/* the slots (2 per thread + 1). A chunk's bytes depend on its pixels   */
-/* alone, so the file is the same for every number of threads.          */
+/* the slots (plan_memory(): 1 to 2 per thread + 1, within the budget). */
+/* Any number of slots from one works: the slot of the unit next to be  */
+/* written is always free for it (see take_unit()). A chunk's bytes     */
+/* depend on its pixels alone, so the file is the same for every number */
+/* of threads.                                                          */
 /* ------------------------------------------------------------------ */
 
 #ifdef _OPENMP
@@ -669,6 +686,85 @@ static unit_slot *take_unit(exr_job *job, schedule *sc)
     return NULL;
 }
 
+/* ------------------------------------------------------------------ */
+/* Memory: how many threads and slots the budget allows.                */
+/* ------------------------------------------------------------------ */
+
+/* The budget is max(MEMORY_FLOOR, 2 x the expected output) for the whole
+ * process; what the program holds besides threads and slots (code,
+ * libraries, OpenEXR's context with its headers and offset tables, the
+ * pending run) is estimated as BASELINE_BYTES plus a little per part and
+ * per chunk and taken off first. */
+#define MEMORY_FLOOR ((double)(64u << 20))
+#define BASELINE_BYTES ((double)(8u << 20))
+
+/* The bytes one thread holds whatever its unit: its stack and malloc
+ * arena, one row of doubles, the planes of one chunk (chunk bytes) and
+ * its encode pipeline, whose buffers are OpenEXR's: the packed chunk, the
+ * compressed chunk and the compressor's scratch. Measured with 3.1.5
+ * (ru_maxrss at 1 to 1024 threads, every compression, widths 256 to
+ * 16384), rounded up:
+ *   NONE  packs into our stage (nothing of its own);
+ *   RLE   packed + compressed + a scratch chunk;
+ *   ZIPS, ZIP  the same, plus zlib's deflate state (256 KiB window and
+ *         hash, allocated by every compress2() call);
+ *   PIZ   the same, plus a 2 MiB table (bitmap, lut and the Huffman
+ *         coder's 1.75 MiB of frequencies and heap), whatever the chunk. */
+static double thread_bytes(const exr_job *job, double chunk)
+{
+    double b = (double)(256u << 10) + 32.0 * job->width + chunk;
+    switch (job->compression) {
+    case EXR_COMPRESSION_NONE: break;
+    case EXR_COMPRESSION_RLE: b += 3 * chunk; break;
+    case EXR_COMPRESSION_ZIPS:
+    case EXR_COMPRESSION_ZIP: b += 3 * chunk + (double)(384u << 10); break;
+    default: b += 3 * chunk + (double)(2u << 20); break; /* PIZ */
+    }
+    return b;
+}
+
+/* The file without compression: what the budget doubles. Compressed, the
+ * size is not known before the end (dense floats shrink by 5 %, zeros to
+ * nothing), so only the floor counts. */
+static double expected_output(const exr_job *job, double chunk_headers)
+{
+    if (job->compression != EXR_COMPRESSION_NONE) return 0;
+    return (double)job->count *
+           ((double)job->height * job->width * 4 * (job->half ? 2 : 4) +
+            (double)job->chunks * (8 + chunk_headers));
+}
+
+/* Threads (at most want, never more than the units) and slots such that
+ * threads x thread_bytes + slots x unit bytes fits the budget: the most
+ * threads for which one slot each and a spare fit, then up to 2 x threads
+ * + 1 slots (no more than the units) as the rest allows. At least one
+ * thread and one slot, whatever the budget: one thread with one slot
+ * evaluates, writes and reuses it, and that is the least any file needs. */
+static void plan_memory(const exr_job *job, const schedule *sc, int want,
+                        int *threads, int *slots)
+{
+    double chunk = (double)job->lines * job->width * 4 * (job->half ? 2 : 4);
+    double header = (double)chunk_header_bytes(job);
+    double unit = (double)sc->unit * (chunk + header);
+    double per_thread = thread_bytes(job, chunk);
+    double budget = 2 * expected_output(job, header);
+    if (budget < MEMORY_FLOOR) budget = MEMORY_FLOOR;
+    budget -= BASELINE_BYTES + (double)job->count * (8192 + 16.0 * job->chunks);
+    int t = want < sc->units ? want : sc->units;
+    if (t < 1) t = 1;
+    while (t > 1) {
+        int need = t + 1 < sc->units ? t + 1 : sc->units;
+        if (t * per_thread + need * unit <= budget) break;
+        --t;
+    }
+    double room = (budget - t * per_thread) / unit;
+    int s = 2 * t + 1 < sc->units ? 2 * t + 1 : sc->units;
+    if (room < s) s = room < t ? t : (int)room;
+    if (s < 1) s = 1;
+    *threads = t;
+    *slots = s;
+}
+
 /* Every chunk of every part, in the order OpenEXR requires. */
 static void write_chunks(exr_job *job, int threads)
 {
@@ -683,11 +779,10 @@ static void write_chunks(exr_job *job, int threads)
     sc.units = job->count * sc.per_part;
 #ifdef _OPENMP
     if (threads <= 0) threads = omp_get_max_threads();
-    if (threads > sc.units) threads = sc.units;
 #else
     threads = 1;
 #endif
-    sc.nslots = 2 * threads + 1;
+    plan_memory(job, &sc, threads, &threads, &sc.nslots);
     sc.slots = calloc((size_t)sc.nslots, sizeof *sc.slots);
     int ok = sc.slots != NULL;
     for (int i = 0; ok && i < sc.nslots; ++i) {

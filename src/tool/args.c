@@ -1,28 +1,26 @@
-/* args.c - the command-line scanner (rules in args.h). */
+/* args.c - the command-line parser (rules in args.h): one loop for every
+ * command, reading each value by the type its row gives. */
 #include "args.h"
 
-#include "progress.h"
+#include "numbers.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-void cli_args_init(cli_args *a, const cli_command *cmd, int argc, char **argv,
-                   const cli_option *options, cli_material_args *material,
-                   int max_words)
-{
-    a->cmd = cmd;
-    a->argc = argc;
-    a->argv = argv;
-    a->next = 1;
-    a->options_done = 0;
-    a->options = options;
-    a->material = material;
-    a->max_words = max_words < CLI_MAX_WORDS ? max_words : CLI_MAX_WORDS;
-    a->nwords = 0;
-}
+/* help.c prints -v with the command's own cli_help.verbose instead. */
+const cli_opt cli_report_options[] = {
+    {"-q", "--quiet", CLI_FLAG, NULL, 0, 0, 0, offsetof(cli_base, quiet), 0,
+     NULL, NULL,
+     "print nothing on standard error but errors: no\n"
+     "progress, no details (it wins over -v)"},
+    {"-v", "--verbose", CLI_FLAG, NULL, 0, 0, 0, offsetof(cli_base, verbose),
+     0, NULL, NULL,
+     "print details on standard error, each line\n"
+     "'tsbrdf: CMD: ...'"},
+    CLI_OPT_END};
 
-const cli_option *cli_option_find(const cli_option *table, const char *name,
-                                  size_t len)
+const cli_opt *cli_option_find(const cli_opt *table, const char *name,
+                               size_t len)
 {
     for (; table && table->name; table++) {
         if (strlen(table->name) == len && strncmp(table->name, name, len) == 0)
@@ -43,81 +41,119 @@ static int is_number(const char *word)
     return end != word && *end == '\0';
 }
 
-cli_arg_kind cli_args_next(cli_args *a, const cli_option **opt,
-                           const char **value)
+/* The row of word[0..len) among the tables b's command takes. */
+static const cli_opt *find(const cli_base *b, const char *word, size_t len)
 {
-    const char *cmd = a->cmd->name;
+    const cli_opt *o = NULL;
+    int i;
 
-    for (;;) {
-        const char *word, *eq;
-        const cli_option *o;
+    for (i = 0; !o && i < CLI_MAX_TABLES && b->self->options[i]; i++)
+        o = cli_option_find(b->self->options[i], word, len);
+    if (!o)
+        o = cli_option_find(cli_report_options, word, len);
+    if (!o && b->self->material)
+        o = cli_option_find(cli_material_options, word, len);
+    return o;
+}
+
+/* Stores value as o's type says. 0, or -1 after printing what is wrong
+ * with it. */
+static int take(cli_base *b, const cli_opt *o, const char *value)
+{
+    char *base = (char *)b;
+    void *field = base + o->field;
+    int *count = o->count ? (int *)(void *)(base + o->count) : NULL;
+    const char *cmd = b->cmd;
+    int one, rc = 0;
+
+    switch (o->type) {
+    case CLI_FLAG:
+        *(int *)field = 1;
+        break;
+    case CLI_INT:
+        rc = cli_int(cmd, o->name, value, o->lo, o->hi, field);
+        break;
+    case CLI_REAL:
+        rc = cli_double(cmd, o->name, value, (cli_bound)o->lo, field);
+        break;
+    case CLI_RGB:
+        rc = cli_double_rgb(cmd, o->name, value, (cli_bound)o->lo, field);
+        break;
+    case CLI_REALS:
+        return cli_double_list(cmd, o->name, value, (cli_bound)o->lo, field,
+                               o->max, count ? count : &one);
+    case CLI_INTS:
+        return cli_int_list(cmd, o->name, value, o->lo, o->hi, field, o->max,
+                            count ? count : &one);
+    case CLI_FILE:
+        if (value[0] == '\0') {
+            cli_error(cmd, "%s: the file name is empty", o->name);
+            return -1;
+        }
+        *(const char **)field = value;
+        break;
+    case CLI_STRING:
+        *(const char **)field = value;
+        break;
+    case CLI_ENUM:
+        rc = cli_choice(cmd, o->name, value, o->names, field);
+        break;
+    case CLI_CALL:
+        rc = o->set(b, cmd, o, value);
+        break;
+    }
+    if (rc == 0 && count)
+        *count = 1;
+    return rc != 0 ? -1 : 0;
+}
+
+int cli_parse(cli_base *b, int argc, char **argv)
+{
+    const char *cmd = b->cmd;
+    int next = 1, options_done = 0;
+
+    while (next < argc) {
+        const char *word = argv[next++], *eq, *value = NULL;
+        const cli_opt *o;
         size_t len;
-        int material = 0;
 
-        if (a->next >= a->argc)
-            return CLI_ARG_END;
-        word = a->argv[a->next++];
-        if (a->options_done || word[0] != '-' || word[1] == '\0' ||
+        if (options_done || word[0] != '-' || word[1] == '\0' ||
             is_number(word)) {
-            if (a->nwords == a->max_words) {
-                cli_usage(cmd, "unexpected argument '%s'", word);
-                return CLI_ARG_ERROR;
-            }
-            a->words[a->nwords++] = word;
+            if (b->nwords == b->self->words || b->nwords == CLI_MAX_WORDS)
+                return cli_usage(cmd, "unexpected argument '%s'", word);
+            b->words[b->nwords++] = word;
             continue;
         }
         if (strcmp(word, "--") == 0) {
-            a->options_done = 1;
+            options_done = 1;
             continue;
         }
         if (strcmp(word, "-h") == 0 || strcmp(word, "--help") == 0) {
-            cli_help_print(a->cmd, stdout);
-            return CLI_ARG_HELP;
+            cli_help_print(b->self, stdout);
+            return -1;
         }
         /* Only long options carry "=VALUE"; "-o=x" would be ambiguous. */
         eq = word[1] == '-' ? strchr(word, '=') : NULL;
         len = eq ? (size_t)(eq - word) : strlen(word);
-        o = cli_option_find(a->options, word, len);
+        o = find(b, word, len);
         if (!o)
-            o = cli_option_find(cli_report_options, word, len);
-        if (!o && a->material) {
-            o = cli_option_find(cli_material_options, word, len);
-            material = o != NULL;
-        }
-        if (!o) {
-            cli_usage(cmd, "unknown option '%.*s'", (int)len, word);
-            return CLI_ARG_ERROR;
-        }
-        if (!o->arg && eq) {
-            cli_usage(cmd, "%s takes no value (got '%s')", o->name, word);
-            return CLI_ARG_ERROR;
-        }
-        *value = NULL;
+            return cli_usage(cmd, "unknown option '%.*s'", (int)len, word);
+        if (!o->arg && eq)
+            return cli_usage(cmd, "%s takes no value (got '%s')", o->name,
+                             word);
         if (o->arg) {
-            if (eq) {
-                *value = eq + 1;
-            } else if (a->next < a->argc) {
-                *value = a->argv[a->next++];
-            } else {
-                cli_usage(cmd, "%s needs a value (%s %s)", o->name, o->name,
-                          o->arg);
-                return CLI_ARG_ERROR;
-            }
+            if (eq)
+                value = eq + 1;
+            else if (next < argc)
+                value = argv[next++];
+            else
+                return cli_usage(cmd, "%s needs a value (%s %s)", o->name,
+                                 o->name, o->arg);
         }
-        if (o->id == CLI_OPT_QUIET || o->id == CLI_OPT_VERBOSE ||
-            o->id == CLI_OPT_PROGRESS) {
-            cli_report_take(o->id); /* for the whole run (progress.h) */
-            continue;
-        }
-        if (!material) {
-            *opt = o;
-            return CLI_ARG_OPTION;
-        }
-        if (cli_material_take(a->material, cmd, o, *value) != 0) {
-            cli_hint(cmd);
-            return CLI_ARG_ERROR;
-        }
+        if (take(b, o, value) != 0)
+            return cli_hint(cmd);
     }
+    return CLI_OK;
 }
 
 int cli_choice(const char *cmd, const char *what, const char *text,

@@ -1,4 +1,5 @@
-/* args.h - the one command-line scanner every subcommand uses.
+/* args.h - the one command-line parser every subcommand uses, and what
+ * it fills: the cli_base at the start of each command's options struct.
  *
  * Rules (stated in every --help by help.c):
  *   --opt VALUE and --opt=VALUE are the same; a value is taken as it is,
@@ -7,55 +8,71 @@
  *   A word that starts with '-' but reads as a number ("-30", "-inf") is
  *   an argument, so negative angles need no "--".
  *   "--" ends the options; -h and --help print the help and stop.
- *   Options may come before, between or after the arguments; the scanner
+ *   Options may come before, between or after the arguments; the parser
  *   keeps the arguments in order, up to the number the command takes.
- * The material options are handled here for the commands that take them,
- * so that every command reads them with the same code (options.c); so are
- * -q and -v for every command, and --progress for those whose table lists
- * it (progress.h), which are never returned either. */
+ * Each value is read by its row's type (cli_opt, cli.h) into the field the
+ * row names, so a command has no loop of its own. The rows every command
+ * shares are here: -q and -v (cli_report_options), the -o, --threads and
+ * --progress rows for the tables of the commands that take them, and the
+ * material options (options.h) for those whose cli_command says so. */
 #ifndef TSB_CLI_ARGS_H
 #define TSB_CLI_ARGS_H
 
 #include "cli.h"
 #include "options.h"
+#include "progress.h"
+
+#include <stddef.h>
 
 #define CLI_MAX_WORDS 4 /* the most arguments any command takes */
 
-typedef struct cli_args {
-    const cli_command *cmd;
-    int argc;
-    char **argv;
-    int next;                   /* index of the next word             */
-    int options_done;           /* "--" seen                          */
-    const cli_option *options;  /* the command's own, ended by {NULL} */
-    cli_material_args *material;/* NULL: no material options          */
-    int max_words;              /* arguments the command takes        */
-    int nwords;                 /* arguments seen so far              */
+/* The start of every command's options struct: what the shared rows
+ * fill, and what the driver keeps for the run. */
+struct cli_base {
+    const cli_command *self;
+    const char *cmd;             /* self->name, for messages           */
+    cli_material_args mat;       /* the material options               */
+    const char *output;          /* -o FILE, NULL: not given           */
+    int threads;                 /* --threads N, 0: OpenMP's default   */
+    int quiet, verbose, progress_forced; /* -q, -v, --progress         */
+    int nwords;                  /* the arguments, in order            */
     const char *words[CLI_MAX_WORDS];
-} cli_args;
+    cli_progress progress;       /* the bar of the command's work      */
+};
 
-typedef enum cli_arg_kind {
-    CLI_ARG_END = 0,     /* no more words                               */
-    CLI_ARG_OPTION,      /* *opt is one of the command's own options     */
-    CLI_ARG_HELP,        /* the help was printed: exit with CLI_OK       */
-    CLI_ARG_ERROR        /* a usage error was printed: exit CLI_USAGE    */
-} cli_arg_kind;
+/* The -o row, with the placeholder and text of the command's file. */
+#define CLI_OPT_OUTPUT(arg_, help_)                                          \
+    {"-o", "--output", CLI_STRING, arg_, 0, 0, 0,                            \
+     offsetof(cli_base, output), 0, NULL, NULL, help_}
 
-/* Starts scanning argv[1..] of cmd, which takes up to max_words
- * (<= CLI_MAX_WORDS) arguments. material may be NULL. */
-void cli_args_init(cli_args *a, const cli_command *cmd, int argc, char **argv,
-                   const cli_option *options, cli_material_args *material,
-                   int max_words);
+/* The --threads row: 1 to TSB_MAX_THREADS, 0 (not given): the default. */
+#define CLI_OPT_THREADS(help_)                                               \
+    {"--threads", NULL, CLI_INT, "N", 1, TSB_MAX_THREADS, 0,                 \
+     offsetof(cli_base, threads), 0, NULL, NULL, help_}
 
-/* The next option. For CLI_ARG_OPTION, *value is its value (NULL for a
- * flag). Material options, -q, -v, --progress and arguments are consumed
- * here and never returned; an argument past max_words is a usage error. */
-cli_arg_kind cli_args_next(cli_args *a, const cli_option **opt,
-                           const char **value);
+/* The row of --progress, for the option table of a command with long
+ * work: only those list it and accept it (progress.h). */
+#define CLI_OPT_PROGRESS                                                     \
+    {"--progress", NULL, CLI_FLAG, NULL, 0, 0, 0,                            \
+     offsetof(cli_base, progress_forced), 0, NULL, NULL,                     \
+     "show the progress bar even when standard error is\n"                   \
+     "not a terminal, as lines 'tsbrdf: CMD: N% (T s)' at\n"                 \
+     "each 10%; as on a terminal, nothing is shown before\n"                 \
+     "the work has taken 0.3 s ($TSB_PROGRESS_DELAY\n"                       \
+     "seconds if set); -q wins"}
+
+/* -q and -v, which every command takes (help.c lists them, -v with the
+ * command's own text). */
+extern const cli_opt cli_report_options[];
+
+/* Parses argv[1..] of b->self into b (a zeroed options struct, defaults
+ * set). Returns CLI_OK, CLI_USAGE after printing the usage error and the
+ * hint, or -1 after printing the help (then exit with CLI_OK). */
+int cli_parse(cli_base *b, int argc, char **argv);
 
 /* Looks name up in a table ended by {NULL} (name or alias). */
-const cli_option *cli_option_find(const cli_option *table, const char *name,
-                                  size_t len);
+const cli_opt *cli_option_find(const cli_opt *table, const char *name,
+                               size_t len);
 
 /* The -o FILE of a command that writes one: CLI_OK, or after printing
  * the usage error CLI_USAGE when it is missing ("give -o FILE.EXT", ext

@@ -16,50 +16,96 @@ enum {
     CLI_USAGE = 2  /* the command line itself is wrong                */
 };
 
-/* One option a command accepts. The same table drives the parser and the
- * --help text, so the help cannot list an option the parser lacks. */
-typedef struct cli_option {
-    const char *name;  /* "--threads" or "-o"                        */
-    const char *alias; /* another spelling ("--output"), or NULL     */
-    const char *arg;   /* placeholder of its value ("N"), NULL: flag */
-    int id;            /* what the command switches on               */
-    const char *help;  /* for --help; '\n' starts an indented line   */
-} cli_option;
+typedef struct cli_base cli_base; /* the parsed command line (args.h) */
 
-/* The help of a command: printed by cli_help_print(). */
+/* What an option's value is, and so how the parser reads it (numbers.h
+ * does the reading and prints what is wrong with a value). */
+typedef enum cli_type {
+    CLI_FLAG = 0, /* no value: the int at .field becomes 1                */
+    CLI_INT,      /* an integer in [lo, hi] into an int                   */
+    CLI_REAL,     /* a finite double, at least the cli_bound lo           */
+    CLI_RGB,      /* V or R,G,B into double[3], at least the cli_bound lo */
+    CLI_REALS,    /* 1 to max doubles, at least the cli_bound lo          */
+    CLI_INTS,     /* 1 to max integers, each in [lo, hi]                  */
+    CLI_STRING,   /* the text as it is (may be empty) into a const char * */
+    CLI_FILE,     /* a file name, not empty, into a const char *          */
+    CLI_ENUM,     /* one of names: its index into an int                  */
+    CLI_CALL      /* set() takes it (a check the types cannot say)        */
+} cli_type;
+
+/* One row of an option table: what the option is called, what its value
+ * is, where the parser puts it in the command's options struct (which
+ * starts with a cli_base, so offsets into the cli_base serve every
+ * command) and its --help text. The same table drives the parser and
+ * the help, so the help cannot list an option the parser lacks. A table
+ * ends with {NULL}. */
+typedef struct cli_opt {
+    const char *name;  /* "--threads" or "-o"                          */
+    const char *alias; /* another spelling ("--output"), or NULL       */
+    cli_type type;
+    const char *arg;   /* placeholder of its value ("N"); FLAG: NULL   */
+    long lo, hi;       /* INT, INTS: the range; REAL, RGB, REALS: lo is
+                          the cli_bound                                */
+    int max;           /* REALS, INTS: the most values                 */
+    size_t field;      /* offsetof the destination                     */
+    size_t count;      /* offsetof an int that gets the number of values
+                          (1 for a single value); 0: none               */
+    const char *const *names; /* ENUM: the choices, ended by NULL      */
+    /* CALL: takes value (opts is the command's options struct); 0, or
+     * -1 after printing what is wrong (the parser adds the hint). */
+    int (*set)(void *opts, const char *cmd, const struct cli_opt *o,
+               const char *value);
+    const char *help;  /* for --help; '\n' starts an indented line     */
+} cli_opt;
+
+/* The row that ends a table. */
+#define CLI_OPT_END {NULL, NULL, CLI_FLAG, NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL}
+
+/* The prose of a command's help, around its option tables. */
 typedef struct cli_help {
     const char *usage;          /* "[OPTIONS] FILE ..." after the name  */
     const char *about;          /* what it does, one or more paragraphs */
-    const cli_option *options;  /* its own options, ended by {NULL}     */
-    int material;               /* 1: takes the MATERIAL OPTIONS        */
     const char *exit_status;    /* what 0, 1 and 2 mean for it          */
     const char *verbose;        /* what -v prints, for its row of the
                                    help; NULL: nothing                  */
 } cli_help;
 
+#define CLI_MAX_TABLES 3 /* option tables of one command */
+
+/* A command: its option tables and a run function; the driver
+ * (driver.h) parses into a zeroed struct of size bytes that begins with
+ * a cli_base, calls init (other defaults), run, and work under the
+ * signal handlers and the progress bar. */
 typedef struct cli_command cli_command;
 struct cli_command {
     const char *name;
-    /* argv[0] is the command's name; returns the exit status. */
-    int (*run)(const cli_command *self, int argc, char **argv);
-    const char *summary;
+    const char *summary;        /* its line in 'tsbrdf --help'         */
     const cli_help *help;
+    const cli_opt *options[CLI_MAX_TABLES]; /* its own, in help order;
+                                               NULL ends the list      */
+    int material;               /* 1: takes the MATERIAL OPTIONS       */
+    int words;                  /* the most arguments it takes         */
+    size_t size;                /* sizeof its options struct           */
+    void (*init)(cli_base *b);  /* defaults other than 0, or NULL      */
+    /* After parsing: checks what was given and does the work, or
+     * prepares it; returns the exit status (CLI_OK goes on to work). */
+    int (*run)(cli_base *b);
+    /* -v: what the work will make, or NULL (once the signal handlers are
+     * in place, before the progress bar begins). */
+    void (*describe)(cli_base *b);
+    /* Long work, or NULL: runs with the signal handlers installed and
+     * b->progress begun; the driver ends it (driver.h). */
+    tsb_status (*work)(cli_base *b, tsb_diag *diag);
+    /* A failed work that was not interrupted, or NULL: the default
+     * "tsbrdf: CMD: OUTPUT: status" (cli_status) and exit status 1. */
+    int (*failed)(cli_base *b, tsb_status st, const tsb_diag *diag);
 };
 
-/* The subcommands (one file each). */
-int cli_eval(const cli_command *self, int argc, char **argv);
-int cli_bake(const cli_command *self, int argc, char **argv);
-int cli_lookup(const cli_command *self, int argc, char **argv);
-int cli_materials(const cli_command *self, int argc, char **argv);
-int cli_bench(const cli_command *self, int argc, char **argv);
-int cli_lobes(const cli_command *self, int argc, char **argv);
-int cli_slice(const cli_command *self, int argc, char **argv);
-int cli_info(const cli_command *self, int argc, char **argv);
-int cli_albedo(const cli_command *self, int argc, char **argv);
-int cli_plot(const cli_command *self, int argc, char **argv);
-extern const cli_help cli_eval_help, cli_bake_help, cli_lookup_help,
-    cli_materials_help, cli_bench_help, cli_lobes_help, cli_slice_help,
-    cli_info_help, cli_albedo_help, cli_plot_help;
+/* The subcommands (one file each), in the order 'tsbrdf --help' lists. */
+extern const cli_command cli_eval_command, cli_bake_command,
+    cli_lookup_command, cli_lobes_command, cli_slice_command,
+    cli_info_command, cli_albedo_command, cli_plot_command,
+    cli_materials_command, cli_bench_command;
 
 /* Prints the full help of a command (help.c). */
 void cli_help_print(const cli_command *cmd, FILE *out);

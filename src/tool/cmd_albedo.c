@@ -3,31 +3,40 @@
  * error estimate (one library call per angle). */
 #include "cli.h"
 
-#include "args.h"
+#include "driver.h"
 #include "numbers.h"
-#include "options.h"
 
 #include <tsbrdf.h>
 
 #include <stdio.h>
 #include <string.h>
 
-enum { ALBEDO_PSI = 1, ALBEDO_SAMPLES };
-
 #define TSB_STR_(x) #x
 #define TSB_XSTR(x) TSB_STR_(x)
 
-static const cli_option albedo_options[] = {
-    {"--psi", NULL, "LIST", ALBEDO_PSI,
-     "incidence angles in degrees, each in [0, 90), comma-\n"
-     "separated, at most 1024 (default 0,15,30,45,60,75,85)"},
-    {"--samples", NULL, "N", ALBEDO_SAMPLES,
-     "Gauss-Legendre points per axis of the facet-normal\n"
-     "integral, 16 <= N <= " TSB_XSTR(TSB_ALBEDO_MAX_SAMPLES)
-     " (default " TSB_XSTR(TSB_ALBEDO_DEFAULT_SAMPLES) ")"},
-    {NULL, NULL, NULL, 0, NULL}};
+#define MAX_PSI 1024
 
-const cli_help cli_albedo_help = {
+typedef struct albedo_opts {
+    cli_base base;
+    double psi[MAX_PSI];
+    int npsi, samples;
+} albedo_opts;
+
+static int take_psi(void *opts, const char *cmd, const cli_opt *o,
+                    const char *value);
+
+static const cli_opt albedo_options[] = {
+    {.name = "--psi", .type = CLI_CALL, .arg = "LIST", .set = take_psi,
+     .help = "incidence angles in degrees, each in [0, 90), comma-\n"
+             "separated, at most 1024 (default 0,15,30,45,60,75,85)"},
+    {.name = "--samples", .type = CLI_INT, .arg = "N", .lo = 16,
+     .hi = TSB_ALBEDO_MAX_SAMPLES, .field = offsetof(albedo_opts, samples),
+     .help = "Gauss-Legendre points per axis of the facet-normal\n"
+             "integral, 16 <= N <= " TSB_XSTR(TSB_ALBEDO_MAX_SAMPLES)
+             " (default " TSB_XSTR(TSB_ALBEDO_DEFAULT_SAMPLES) ")"},
+    CLI_OPT_END};
+
+static const cli_help help = {
     "[MATERIAL OPTIONS] [--psi LIST] [--samples N]",
     "Prints, for each incidence angle PSI, the directional-hemispherical\n"
     "reflectance A(PSI) = integral of rho cos(theta) over the outgoing\n"
@@ -40,54 +49,66 @@ const cli_help cli_albedo_help = {
     "N, N/2 and N/4 points per axis). With the normalized form (--ks 1)\n"
     "and fresnel off, A <= 1 within the error. Cost: about 1.3 N^2\n"
     "evaluations per angle.",
-    albedo_options, 1,
     "  0  the table was printed\n"
     "  1  standard output not writable\n"
     "  2  a usage error: an unknown or bad option, an angle outside [0, 90),\n"
     "     an argument",
     CLI_VERBOSE_MATERIAL("albedo")};
 
-#define MAX_PSI 1024
-
-int cli_albedo(const cli_command *self, int argc, char **argv)
+/* A list of angles, each checked as it is read: [0, 90). */
+static int take_psi(void *opts, const char *cmd, const cli_opt *o,
+                    const char *value)
 {
-    const char *cmd = self->name, *value;
-    const cli_option *opt;
-    cli_material_args mat;
-    cli_arg_kind kind;
-    cli_args args;
-    tsb_model model;
-    double psi[MAX_PSI] = { 0, 15, 30, 45, 60, 75, 85 };
-    int npsi = 7, samples = TSB_ALBEDO_DEFAULT_SAMPLES, rc;
+    albedo_opts *a = opts;
+    int i;
 
-    cli_material_init(&mat);
-    cli_args_init(&args, self, argc, argv, albedo_options, &mat, 0);
-    while ((kind = cli_args_next(&args, &opt, &value)) == CLI_ARG_OPTION) {
-        switch (opt->id) {
-        case ALBEDO_PSI:
-            if (cli_double_list(cmd, "--psi", value, CLI_NONNEG, psi, MAX_PSI, &npsi) != 0)
-                return cli_hint(cmd);
-            for (int i = 0; i < npsi; ++i)
-                if (!(psi[i] < 90.0))
-                    return cli_usage(cmd, "--psi: %g is out of range (must be in [0, 90))", psi[i]);
-            break;
-        case ALBEDO_SAMPLES:
-            if (cli_int(cmd, "--samples", value, 16, TSB_ALBEDO_MAX_SAMPLES, &samples) != 0)
-                return cli_hint(cmd);
-            break;
+    if (cli_double_list(cmd, o->name, value, CLI_NONNEG, a->psi, MAX_PSI,
+                        &a->npsi) != 0)
+        return -1;
+    for (i = 0; i < a->npsi; ++i) {
+        if (!(a->psi[i] < 90.0)) {
+            cli_error(cmd, "%s: %g is out of range (must be in [0, 90))",
+                      o->name, a->psi[i]);
+            return -1;
         }
     }
-    if (kind != CLI_ARG_END) return kind == CLI_ARG_HELP ? CLI_OK : CLI_USAGE;
-    if ((rc = cli_material_build(&mat, cmd, TSB_PATH_VECTOR, &model)) != CLI_OK)
-        return rc;
-    cli_material_detail(&mat, cmd, &model);
+    return 0;
+}
 
-    printf("# psi_deg albedo_R albedo_G albedo_B error_R error_G error_B (samples %d)\n", samples);
-    for (int i = 0; i < npsi; ++i) {
+static void init(cli_base *b)
+{
+    static const double psi[] = {0, 15, 30, 45, 60, 75, 85};
+    albedo_opts *a = (albedo_opts *)b;
+
+    memcpy(a->psi, psi, sizeof psi);
+    a->npsi = (int)(sizeof psi / sizeof psi[0]);
+    a->samples = TSB_ALBEDO_DEFAULT_SAMPLES;
+}
+
+static int run(cli_base *b)
+{
+    const albedo_opts *o = (const albedo_opts *)b;
+    tsb_model model;
+    int rc;
+
+    if ((rc = cli_model(b, TSB_PATH_VECTOR, &model)) != CLI_OK)
+        return rc;
+    printf("# psi_deg albedo_R albedo_G albedo_B error_R error_G error_B (samples %d)\n", o->samples);
+    for (int i = 0; i < o->npsi; ++i) {
         double a[TSB_CHANNELS], e[TSB_CHANNELS];
-        tsb_status st = tsb_albedo_deg(&model, psi[i], samples, a, e);
-        if (st != TSB_OK) return cli_status(cmd, "albedo", st, NULL);
-        printf("%.17g %.17g %.17g %.17g %.3g %.3g %.3g\n", psi[i], a[0], a[1], a[2], e[0], e[1], e[2]);
+        tsb_status st = tsb_albedo_deg(&model, o->psi[i], o->samples, a, e);
+        if (st != TSB_OK) return cli_status(b->cmd, "albedo", st, NULL);
+        printf("%.17g %.17g %.17g %.17g %.3g %.3g %.3g\n", o->psi[i], a[0], a[1], a[2], e[0], e[1], e[2]);
     }
     return CLI_OK;
 }
+
+const cli_command cli_albedo_command = {
+    .name = "albedo",
+    .summary = "directional-hemispherical reflectance per psi",
+    .help = &help,
+    .options = {albedo_options},
+    .material = 1,
+    .size = sizeof(albedo_opts),
+    .init = init,
+    .run = run};

@@ -4,36 +4,37 @@
  * temporary, and an existing file survives unchanged. */
 #include "cli.h"
 
-#include "args.h"
-#include "numbers.h"
-#include "options.h"
-#include "progress.h"
-#include "signals.h"
+#include "driver.h"
 
 #include <tsbrdf.h>
 
-#include <errno.h>
-#include <string.h>
+typedef struct bake_opts {
+    cli_base base;
+    int sample;             /* --sample: an index of samples[] */
+    tsb_bake_options bo;
+    tsb_model model;
+} bake_opts;
 
-enum { BAKE_OUTPUT = 1, BAKE_SAMPLE, BAKE_SUPERSAMPLE, BAKE_THREADS };
+/* In the order of tsb_sample. */
+static const char *const samples[] = {"centre", "edge", NULL};
 
-static const cli_option bake_options[] = {
-    {"-o", "--output", "FILE", BAKE_OUTPUT,
-     "write the table to FILE (required); FILE is\n"
-     "replaced only once the whole table is written"},
-    {"--sample", NULL, "centre|edge", BAKE_SAMPLE,
-     "where each bin is sampled: its centre in index\n"
-     "space (default) or its exact lower edge"},
-    {"--supersample", NULL, "N", BAKE_SUPERSAMPLE,
-     "average N^3 stratified points per bin, 1 <= N <= 16\n"
-     "(default 1: one point)"},
-    {"--threads", NULL, "N", BAKE_THREADS,
-     "use N threads, 1 <= N <= 1024 (default: OpenMP's,\n"
-     "OMP_NUM_THREADS or one per core)"},
-    CLI_PROGRESS_OPTION,
-    {NULL, NULL, NULL, 0, NULL}};
+static const cli_opt bake_options[] = {
+    CLI_OPT_OUTPUT("FILE", "write the table to FILE (required); FILE is\n"
+                           "replaced only once the whole table is written"),
+    {.name = "--sample", .type = CLI_ENUM, .arg = "centre|edge",
+     .names = samples, .field = offsetof(bake_opts, sample),
+     .help = "where each bin is sampled: its centre in index\n"
+             "space (default) or its exact lower edge"},
+    {.name = "--supersample", .type = CLI_INT, .arg = "N", .lo = 1,
+     .hi = TSB_MAX_SUPERSAMPLE, .field = offsetof(bake_opts, bo.supersample),
+     .help = "average N^3 stratified points per bin, 1 <= N <= 16\n"
+             "(default 1: one point)"},
+    CLI_OPT_THREADS("use N threads, 1 <= N <= 1024 (default: OpenMP's,\n"
+                    "OMP_NUM_THREADS or one per core)"),
+    CLI_OPT_PROGRESS,
+    CLI_OPT_END};
 
-const cli_help cli_bake_help = {
+static const cli_help help = {
     "[MATERIAL OPTIONS] -o FILE [--sample centre|edge]\n"
     "                   [--supersample N] [--threads N] [--progress]",
     "Bakes the material into a MERL .binary table (90 x 90 x 180 bins of\n"
@@ -49,7 +50,6 @@ const cli_help cli_bake_help = {
     "nothing is printed but the progress bar, on standard error when it is\n"
     "a terminal (or with --progress) and the bake takes longer than a\n"
     "moment, and what -v adds.",
-    bake_options, 1,
     "  0  FILE holds the complete table\n"
     "  1  the table could not be written (FILE's directory missing or not\n"
     "     writable, disk full, ...), or the bake was interrupted by SIGINT\n"
@@ -62,85 +62,49 @@ const cli_help cli_bake_help = {
     "The effects are printed here because FILE cannot\n"
     "record them"};
 
-int cli_bake(const cli_command *self, int argc, char **argv)
+static int run(cli_base *b)
 {
-    static const char *const samples[] = {"centre", "edge", NULL};
-    const char *cmd = self->name, *value, *output = NULL;
-    const cli_option *opt;
-    cli_material_args mat;
-    tsb_bake_options bo;
-    cli_arg_kind kind;
-    cli_args args;
-    tsb_model model;
-    cli_progress progress;
-    tsb_diag diag;
-    tsb_status st;
-    int sample = TSB_SAMPLE_CENTRE, rc;
+    bake_opts *o = (bake_opts *)b;
+    int rc = cli_output_check(b->cmd, b->output, "");
 
-    memset(&bo, 0, sizeof bo);
-    cli_material_init(&mat);
-    cli_args_init(&args, self, argc, argv, bake_options, &mat, 0);
-    while ((kind = cli_args_next(&args, &opt, &value)) == CLI_ARG_OPTION) {
-        int bad = 0;
-        switch (opt->id) {
-        case BAKE_OUTPUT:
-            output = value;
-            break;
-        case BAKE_SAMPLE:
-            bad = cli_choice(cmd, opt->name, value, samples, &sample);
-            break;
-        case BAKE_SUPERSAMPLE:
-            bad = cli_int(cmd, opt->name, value, 1, TSB_MAX_SUPERSAMPLE,
-                          &bo.supersample);
-            break;
-        case BAKE_THREADS:
-            bad = cli_int(cmd, opt->name, value, 1, TSB_MAX_THREADS,
-                          &bo.threads);
-            break;
-        }
-        if (bad)
-            return cli_hint(cmd);
-    }
-    if (kind != CLI_ARG_END)
-        return kind == CLI_ARG_HELP ? CLI_OK : CLI_USAGE;
-    if ((rc = cli_output_check(cmd, output, "")) != CLI_OK)
-        return rc;
-    rc = cli_material_build(&mat, cmd, TSB_PATH_VECTOR, &model);
     if (rc != CLI_OK)
         return rc;
-    cli_material_detail(&mat, cmd, &model);
-
-    if (cli_signals_install() != 0) {
-        cli_error(cmd, "cannot install signal handlers: %s",
-                  strerror(errno));
-        return CLI_FAIL;
-    }
-    bo.sample = (tsb_sample)sample;
-    cli_detail(cmd, "output %s: MERL table %d x %d x %d bins x 3 channels, "
-                    "%ld bytes, no metadata (the effects are not recorded)",
-               output, TSB_MERL_THETA_H, TSB_MERL_THETA_D, TSB_MERL_PHI_D,
-               (long)TSB_MERL_FILE_SIZE);
-    cli_detail(cmd, "sample %s, %d point%s per bin", samples[sample],
-               bo.supersample > 1 ? bo.supersample * bo.supersample *
-                                        bo.supersample
-                                  : 1,
-               bo.supersample > 1 ? "s" : "");
-    cli_detail_threads(cmd, bo.threads);
-    cli_progress_begin(&progress, cmd);
-    bo.progress = cli_progress_report;
-    bo.progress_user = &progress;
-    diag.message[0] = '\0';
-    st = tsb_merl_bake_file(&model, &bo, output, &diag);
-    cli_progress_end(&progress, st == TSB_OK);
-    /* A signal that came after the last progress call finds the table
-     * complete and renamed: then the bake has succeeded and stays. */
-    if (st == TSB_OK) {
-        cli_detail_written(cmd, output, cli_progress_elapsed(&progress));
-        return CLI_OK;
-    }
-    if (st == TSB_ERR_CANCELLED || cli_interrupted()) {
-        cli_error(cmd, "interrupted");
-        return CLI_FAIL;
-    }
-    return cli_status(cmd, output, st, &diag);
+    return cli_model(b, TSB_PATH_VECTOR, &o->model);
 }
+
+static void describe(cli_base *b)
+{
+    const bake_opts *o = (const bake_opts *)b;
+    int n = o->bo.supersample;
+
+    cli_detail(b->cmd, "output %s: MERL table %d x %d x %d bins x 3 "
+                       "channels, %ld bytes, no metadata (the effects are "
+                       "not recorded)",
+               b->output, TSB_MERL_THETA_H, TSB_MERL_THETA_D, TSB_MERL_PHI_D,
+               (long)TSB_MERL_FILE_SIZE);
+    cli_detail(b->cmd, "sample %s, %d point%s per bin", samples[o->sample],
+               n > 1 ? n * n * n : 1, n > 1 ? "s" : "");
+    cli_detail_threads(b->cmd, b->threads);
+}
+
+static tsb_status work(cli_base *b, tsb_diag *diag)
+{
+    bake_opts *o = (bake_opts *)b;
+
+    o->bo.sample = (tsb_sample)o->sample;
+    o->bo.threads = b->threads;
+    o->bo.progress = cli_progress_report;
+    o->bo.progress_user = &b->progress;
+    return tsb_merl_bake_file(&o->model, &o->bo, b->output, diag);
+}
+
+const cli_command cli_bake_command = {
+    .name = "bake",
+    .summary = "bake a MERL .binary table",
+    .help = &help,
+    .options = {bake_options},
+    .material = 1,
+    .size = sizeof(bake_opts),
+    .run = run,
+    .describe = describe,
+    .work = work};

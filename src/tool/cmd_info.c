@@ -2,7 +2,7 @@
  * as one readable report on stdout (tsb_info_read does the reading). */
 #include "cli.h"
 
-#include "args.h"
+#include "driver.h"
 
 #include <tsbrdf.h>
 #include "inspect.h"
@@ -10,9 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const cli_option info_options[] = {{NULL, NULL, NULL, 0, NULL}};
-
-const cli_help cli_info_help = {
+static const cli_help help = {
     "FILE",
     "Describes FILE, a MERL .binary table or any OpenEXR file (ours or\n"
     "anyone's), recognized by its content, not its name.\n\n"
@@ -27,7 +25,6 @@ const cli_help cli_info_help = {
     "values not read. A MERL table's values are the BRDF a reader sees\n"
     "(stored value times the channel's scale, 1/sr): the -1 'no data' of\n"
     "measured tables counts as negative.",
-    info_options, 0,
     "  0  the file was described\n"
     "  1  FILE is missing or unreadable, truncated or damaged, or neither a\n"
     "     MERL table nor an OpenEXR file; standard output not writable\n"
@@ -159,26 +156,18 @@ static void print_exr(const tsb_info *info)
     }
 }
 
-int cli_info(const cli_command *self, int argc, char **argv)
+static int run(cli_base *b)
 {
-    const char *cmd = self->name, *value;
-    const cli_option *opt;
-    cli_arg_kind kind;
-    cli_args args;
     tsb_info *info = NULL;
     tsb_diag diag;
     tsb_status st;
 
-    cli_args_init(&args, self, argc, argv, info_options, NULL, 1);
-    kind = cli_args_next(&args, &opt, &value); /* it has no options */
-    if (kind != CLI_ARG_END)
-        return kind == CLI_ARG_HELP ? CLI_OK : CLI_USAGE;
-    if (args.nwords == 0) return cli_usage(cmd, "no file given (FILE)");
+    if (b->nwords == 0) return cli_usage(b->cmd, "no file given (FILE)");
 
     diag.message[0] = '\0';
-    st = tsb_info_read(args.words[0], &info, &diag);
-    if (st != TSB_OK) return cli_status(cmd, args.words[0], st, &diag);
-    printf("file: %s\n", args.words[0]);
+    st = tsb_info_read(b->words[0], &info, &diag);
+    if (st != TSB_OK) return cli_status(b->cmd, b->words[0], st, &diag);
+    printf("file: %s\n", b->words[0]);
     if (info->kind == TSB_INFO_MERL)
         print_merl(info);
     else
@@ -186,3 +175,12 @@ int cli_info(const cli_command *self, int argc, char **argv)
     tsb_info_free(info);
     return CLI_OK;
 }
+
+/* It has no options of its own. */
+const cli_command cli_info_command = {
+    .name = "info",
+    .summary = "describe a MERL table or an EXR file",
+    .help = &help,
+    .words = 1,
+    .size = sizeof(cli_base),
+    .run = run};

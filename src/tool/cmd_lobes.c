@@ -5,24 +5,20 @@
 #include "cli.h"
 
 #include "exr_cmd.h"
-#include "numbers.h"
-#include "options.h"
 
 #include <tsbrdf.h>
 
-enum { LOBES_PSI = 1, LOBES_SIZE };
+static const cli_opt lobes_options[] = {
+    CLI_EXR_ANGLES("--psi",
+                   "incidence angles in degrees, each in [0, 90), no\n"
+                   "two alike, at most 1024, one part each in this\n"
+                   "order (default 10,45,60,75, the paper's Fig. 2 set)"),
+    {.name = "--size", .type = CLI_INT, .arg = "N", .lo = 1,
+     .hi = TSB_EXR_MAX_SIZE, .field = offsetof(cli_exr_opts, opt.width),
+     .help = "N x N pixels per part, 1 <= N <= 16384 (default 256)"},
+    CLI_OPT_END};
 
-static const cli_option lobes_options[] = {
-    CLI_EXR_OPTIONS,
-    {"--psi", NULL, "LIST", LOBES_PSI,
-     "incidence angles in degrees, each in [0, 90), no\n"
-     "two alike, at most 1024, one part each in this\n"
-     "order (default 10,45,60,75, the paper's Fig. 2 set)"},
-    {"--size", NULL, "N", LOBES_SIZE,
-     "N x N pixels per part, 1 <= N <= 16384 (default 256)"},
-    {NULL, NULL, NULL, 0, NULL}};
-
-const cli_help cli_lobes_help = {
+static const cli_help help = {
     "[MATERIAL OPTIONS] -o FILE.exr [--psi LIST] [--size N]\n"
     "                   [--half] [--compression NAME] [--threads N]\n"
     "                   [--progress]",
@@ -38,21 +34,23 @@ const cli_help cli_lobes_help = {
     "horizon, else 0 with R = G = B = 0. Header attributes tsbrdf:* record\n"
     "the model, its parameters with their units, the effects, the mapping,\n"
     "psi and the version.\n\n" CLI_EXR_FILE_HELP,
-    lobes_options, 1, CLI_EXR_EXIT_STATUS, CLI_EXR_VERBOSE("lobes")};
+    CLI_EXR_EXIT_STATUS, CLI_EXR_VERBOSE("lobes")};
 
-static int lobes_option(cli_exr_args *a, const char *cmd, const cli_option *opt,
-                        const char *value)
-{
-    if (opt->id == LOBES_PSI)
-        return cli_exr_angles(a, cmd, value);
-    return cli_int(cmd, opt->name, value, 1, TSB_EXR_MAX_SIZE, &a->opt.width);
-}
-
-int cli_lobes(const cli_command *self, int argc, char **argv)
+static void init(cli_base *b)
 {
     static const double fig2[] = {10.0, 45.0, 60.0, 75.0};
-    cli_exr_args exr;
-
-    cli_exr_init(&exr, "--psi", fig2, 4);
-    return cli_exr_main(self, argc, argv, lobes_options, lobes_option, &exr, 0);
+    cli_exr_init((cli_exr_opts *)b, 0, "--psi", fig2, 4);
 }
+
+const cli_command cli_lobes_command = {
+    .name = "lobes",
+    .summary = "write EXR lobe images, one part per incidence angle",
+    .help = &help,
+    .options = {cli_exr_options, lobes_options},
+    .material = 1,
+    .size = sizeof(cli_exr_opts),
+    .init = init,
+    .run = cli_exr_run,
+    .describe = cli_exr_describe,
+    .work = cli_exr_work,
+    .failed = cli_exr_failed};

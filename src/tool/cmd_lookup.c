@@ -2,7 +2,7 @@
  * angles, read back exactly as MERL's own reader does (nearest bin). */
 #include "cli.h"
 
-#include "args.h"
+#include "driver.h"
 #include "triples.h"
 
 #include <tsbrdf.h>
@@ -14,9 +14,7 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-static const cli_option lookup_options[] = {{NULL, NULL, NULL, 0, NULL}};
-
-const cli_help cli_lookup_help = {
+static const cli_help help = {
     "FILE [PSI THETA PHI]",
     "Reads the MERL .binary table FILE and prints, as one line 'R G B' with\n"
     "17 significant digits, the value of the bin that holds the direction\n"
@@ -26,7 +24,6 @@ const cli_help cli_lookup_help = {
     "(-sin PSI, 0, cos PSI)), the viewer at theta_out = THETA, phi_out = "
     "PHI.\n"
     "Directions below the horizon give 0 0 0, as in eval.\n\n" CLI_TRIPLES_HELP,
-    lookup_options, 0,
     "  0  every triple was printed\n"
     "  1  FILE is missing, unreadable, of the wrong size or not a MERL "
     "table;\n"
@@ -58,40 +55,42 @@ static int lookup_one(void *p, const double a[3], long line)
     return cli_triple_print(rgb);
 }
 
-int cli_lookup(const cli_command *self, int argc, char **argv)
+static int run(cli_base *b)
 {
-    const char *cmd = self->name, *value;
-    const cli_option *opt;
+    const char *cmd = b->cmd;
     double *table = NULL, a[3];
-    cli_arg_kind kind;
-    cli_args args;
     lookup_ctx l;
     tsb_diag diag;
     tsb_status st;
     int rc;
 
-    cli_args_init(&args, self, argc, argv, lookup_options, NULL, 4);
-    kind = cli_args_next(&args, &opt, &value); /* it has no options */
-    if (kind != CLI_ARG_END)
-        return kind == CLI_ARG_HELP ? CLI_OK : CLI_USAGE;
-    if (args.nwords == 0)
+    if (b->nwords == 0)
         return cli_usage(cmd, "no table given (FILE [PSI THETA PHI])");
-    if (args.nwords != 1 && args.nwords != 4)
+    if (b->nwords != 1 && b->nwords != 4)
         return cli_usage(cmd,
                          "give three angles PSI THETA PHI after FILE, or "
                          "none to read them from standard input (got %d)",
-                         args.nwords - 1);
-    if (args.nwords == 4 &&
-        (rc = cli_triple_parse(cmd, args.words + 1, a)) != CLI_OK)
+                         b->nwords - 1);
+    if (b->nwords == 4 &&
+        (rc = cli_triple_parse(cmd, b->words + 1, a)) != CLI_OK)
         return rc;
 
     diag.message[0] = '\0';
-    st = tsb_merl_read(args.words[0], &table, &diag);
+    st = tsb_merl_read(b->words[0], &table, &diag);
     if (st != TSB_OK)
-        return cli_status(cmd, args.words[0], st, &diag);
+        return cli_status(cmd, b->words[0], st, &diag);
     l.table = table;
-    rc = args.nwords == 4 ? lookup_one(&l, a, 0)
-                          : cli_triples_stdin(cmd, lookup_one, &l);
+    rc = b->nwords == 4 ? lookup_one(&l, a, 0)
+                        : cli_triples_stdin(cmd, lookup_one, &l);
     tsb_free(table);
     return rc;
 }
+
+/* It has no options of its own. */
+const cli_command cli_lookup_command = {
+    .name = "lookup",
+    .summary = "read values back from a MERL .binary table",
+    .help = &help,
+    .words = 4,
+    .size = sizeof(cli_base),
+    .run = run};

@@ -2,16 +2,13 @@
  * and where it comes from. */
 #include "cli.h"
 
-#include "args.h"
-#include "options.h"
+#include "driver.h"
 
 #include <tsbrdf.h>
 
 #include <string.h>
 
-static const cli_option materials_options[] = {{NULL, NULL, NULL, 0, NULL}};
-
-const cli_help cli_materials_help = {
+static const cli_help help = {
     "",
     "Lists the preset materials that --material NAME selects, one block\n"
     "each: name and summary; c (per degree); n and k (index n - ik) and the\n"
@@ -19,7 +16,6 @@ const cli_help cli_materials_help = {
     "the specular level in the preset's own form (s, g or k_s) and the s\n"
     "(1/sr) it resolves to; the effects that are on; the source of the\n"
     "constants.",
-    materials_options, 0,
     "  0  the list was printed\n"
     "  1  standard output not writable\n"
     "  2  a usage error: any option but -h, -q, -v, or an argument",
@@ -67,18 +63,10 @@ static void print_preset(const tsb_preset *p, const tsb_model *model)
     printf("  %-11s %s\n", "source", p->source);
 }
 
-int cli_materials(const cli_command *self, int argc, char **argv)
+static int run(cli_base *b)
 {
-    const cli_option *opt;
-    const char *value;
-    cli_arg_kind kind;
-    cli_args args;
     size_t i;
 
-    cli_args_init(&args, self, argc, argv, materials_options, NULL, 0);
-    kind = cli_args_next(&args, &opt, &value); /* it has no options */
-    if (kind != CLI_ARG_END)
-        return kind == CLI_ARG_HELP ? CLI_OK : CLI_USAGE;
     for (i = 0; i < tsb_preset_count(); i++) {
         const tsb_preset *p = tsb_preset_at(i);
         cli_material_args mat;
@@ -88,7 +76,7 @@ int cli_materials(const cli_command *self, int argc, char **argv)
         /* s as --material NAME resolves it, by the same code. */
         cli_material_init(&mat);
         mat.preset = p->name;
-        rc = cli_material_build(&mat, self->name, TSB_PATH_VECTOR, &model);
+        rc = cli_material_build(&mat, b->cmd, TSB_PATH_VECTOR, &model);
         if (rc != CLI_OK)
             return rc;
         if (i > 0)
@@ -97,3 +85,11 @@ int cli_materials(const cli_command *self, int argc, char **argv)
     }
     return CLI_OK;
 }
+
+/* It has no options of its own. */
+const cli_command cli_materials_command = {
+    .name = "materials",
+    .summary = "list the preset materials",
+    .help = &help,
+    .size = sizeof(cli_base),
+    .run = run};

@@ -4,31 +4,30 @@
 #include "cli.h"
 
 #include "exr_cmd.h"
-#include "numbers.h"
-#include "options.h"
 
 #include <tsbrdf.h>
 
 #include <stdlib.h>
 #include <string.h>
 
-enum { SLICE_PHI_D = 1, SLICE_SIZE, SLICE_SQUARE };
+static int take_size(void *opts, const char *cmd, const cli_opt *o,
+                     const char *value);
 
-static const cli_option slice_options[] = {
-    CLI_EXR_OPTIONS,
-    {"--phi-d", NULL, "LIST", SLICE_PHI_D,
-     "difference azimuths phi_d in degrees, each in\n"
-     "[0, 180], no two alike, at most 1024, one part\n"
-     "each in this order (default 90)"},
-    {"--size", NULL, "W[xH]", SLICE_SIZE,
-     "W x H pixels per part (H = W if not given), each\n"
-     "1 to 16384 (default 256)"},
-    {"--square-theta-h", NULL, NULL, SLICE_SQUARE,
-     "the MERL spacing of theta_h, ((x + 0.5) / W)^2 * 90\n"
-     "degrees (default: linear, (x + 0.5) / W * 90)"},
-    {NULL, NULL, NULL, 0, NULL}};
+static const cli_opt slice_options[] = {
+    CLI_EXR_ANGLES("--phi-d",
+                   "difference azimuths phi_d in degrees, each in\n"
+                   "[0, 180], no two alike, at most 1024, one part\n"
+                   "each in this order (default 90)"),
+    {.name = "--size", .type = CLI_CALL, .arg = "W[xH]", .set = take_size,
+     .help = "W x H pixels per part (H = W if not given), each\n"
+             "1 to 16384 (default 256)"},
+    {.name = "--square-theta-h", .type = CLI_FLAG,
+     .field = offsetof(cli_exr_opts, opt.square_theta_h),
+     .help = "the MERL spacing of theta_h, ((x + 0.5) / W)^2 * 90\n"
+             "degrees (default: linear, (x + 0.5) / W * 90)"},
+    CLI_OPT_END};
 
-const cli_help cli_slice_help = {
+static const cli_help help = {
     "[MATERIAL OPTIONS] -o FILE.exr [--phi-d LIST] [--size W[xH]]\n"
     "                   [--square-theta-h] [--half] [--compression NAME]\n"
     "                   [--threads N] [--progress]",
@@ -44,7 +43,7 @@ const cli_help cli_slice_help = {
     "above the horizon, else 0 with R = G = B = 0. Header attributes tsbrdf:*\n"
     "record the model, its parameters with their units, the effects, the\n"
     "mapping, phi_d and the version.\n\n" CLI_EXR_FILE_HELP,
-    slice_options, 1, CLI_EXR_EXIT_STATUS, CLI_EXR_VERBOSE("slice")};
+    CLI_EXR_EXIT_STATUS, CLI_EXR_VERBOSE("slice")};
 
 /* "W" or "WxH". */
 static int parse_size(const char *cmd, const char *what, const char *text,
@@ -74,25 +73,30 @@ static int parse_size(const char *cmd, const char *what, const char *text,
     return rc != 0 ? -1 : 0;
 }
 
-static int slice_option(cli_exr_args *a, const char *cmd, const cli_option *opt,
-                        const char *value)
+static int take_size(void *opts, const char *cmd, const cli_opt *o,
+                     const char *value)
 {
-    switch (opt->id) {
-    case SLICE_PHI_D:
-        return cli_exr_angles(a, cmd, value);
-    case SLICE_SIZE:
-        a->opt.height = 0; /* a repeated --size takes its last value */
-        return parse_size(cmd, opt->name, value, &a->opt.width, &a->opt.height);
-    }
-    a->opt.square_theta_h = 1; /* SLICE_SQUARE */
-    return 0;
+    tsb_exr_options *opt = &((cli_exr_opts *)opts)->opt;
+
+    opt->height = 0; /* a repeated --size takes its last value */
+    return parse_size(cmd, o->name, value, &opt->width, &opt->height);
 }
 
-int cli_slice(const cli_command *self, int argc, char **argv)
+static void init(cli_base *b)
 {
     static const double burley[] = {90.0};
-    cli_exr_args exr;
-
-    cli_exr_init(&exr, "--phi-d", burley, 1);
-    return cli_exr_main(self, argc, argv, slice_options, slice_option, &exr, 1);
+    cli_exr_init((cli_exr_opts *)b, 1, "--phi-d", burley, 1);
 }
+
+const cli_command cli_slice_command = {
+    .name = "slice",
+    .summary = "write EXR image slices (theta_h x theta_d) per phi_d",
+    .help = &help,
+    .options = {cli_exr_options, slice_options},
+    .material = 1,
+    .size = sizeof(cli_exr_opts),
+    .init = init,
+    .run = cli_exr_run,
+    .describe = cli_exr_describe,
+    .work = cli_exr_work,
+    .failed = cli_exr_failed};

@@ -1,39 +1,15 @@
-/* exr_cmd.h - what "tsbrdf lobes" and "tsbrdf slice" share: the options
- * of an EXR output (-o, --half, --compression, --threads), the list of
- * angles, and the one library call with its signals and messages. */
+/* exr_cmd.h - what "tsbrdf lobes" and "tsbrdf slice" share: their options
+ * struct, the option table of an EXR output (-o, --half, --compression,
+ * --threads, --progress), and the run, -v and work of the driver
+ * (driver.h) around the one library call. */
 #ifndef TSB_CLI_EXR_CMD_H
 #define TSB_CLI_EXR_CMD_H
 
 #include "cli.h"
-#include "progress.h"
+#include "driver.h"
+#include "numbers.h"
 
 #include <tsbrdf.h>
-
-/* Option ids, apart from the commands' own and the material options. */
-enum {
-    EXR_OUTPUT = 500,
-    EXR_HALF,
-    EXR_COMPRESSION,
-    EXR_THREADS
-};
-
-/* The rows of the common options, for a command's option table (with
- * --progress). */
-#define CLI_EXR_OPTIONS                                                      \
-    {"-o", "--output", "FILE.exr", EXR_OUTPUT,                               \
-     "write the EXR file FILE.exr (required); it is\n"                       \
-     "replaced only once the whole file is written"},                        \
-    {"--half", NULL, NULL, EXR_HALF,                                         \
-     "16-bit half channels (default: 32-bit float);\n"                       \
-     "values above 65504 become +inf"},                                      \
-    {"--compression", NULL, "NAME", EXR_COMPRESSION,                         \
-     "none (default), zip, piz, rle or zips: all\n"                          \
-     "lossless; the chunks are compressed in parallel"},                     \
-    {"--threads", NULL, "N", EXR_THREADS,                                    \
-     "use N threads, 1 <= N <= 1024 (default: OpenMP's,\n"                   \
-     "OMP_NUM_THREADS or one per core); the file is the\n"                   \
-     "same byte for byte whatever N"},                                       \
-    CLI_PROGRESS_OPTION
 
 /* The paragraph of both helps about the file and signals. */
 #define CLI_EXR_FILE_HELP                                                    \
@@ -59,33 +35,39 @@ enum {
     "     or SIGTERM ('tsbrdf: CMD: interrupted')\n"                         \
     "  2  a usage error: an unknown or bad option or value, -o missing"
 
-typedef struct cli_exr_args {
-    const char *output;
-    tsb_exr_options opt;
+/* The options struct of both commands. */
+typedef struct cli_exr_opts {
+    cli_base base;
+    int slice;                   /* 1: slices, 0: lobes                */
+    tsb_exr_options opt;         /* what the table fills directly      */
+    int half;                    /* --half                             */
+    int compression;             /* --compression: an index of names   */
     const char *angle_option;    /* "--psi" or "--phi-d", for messages */
     double angles[TSB_EXR_MAX_PARTS];
     int count;
-} cli_exr_args;
+    tsb_model model;
+} cli_exr_opts;
 
-/* Defaults: no output yet, the library's defaults, the given angles. */
-void cli_exr_init(cli_exr_args *a, const char *angle_option,
+/* -o, --half, --compression, --threads and --progress: the first table of
+ * both commands. */
+extern const cli_opt cli_exr_options[];
+
+/* The row of the angle list, given to angle_option (--psi, --phi-d):
+ * range, repeats and part names are the library's to check, so that it
+ * says which value is wrong, before any file is made. */
+#define CLI_EXR_ANGLES(name_, help_)                                         \
+    {name_, NULL, CLI_REALS, "LIST", CLI_ANY, 0, TSB_EXR_MAX_PARTS,         \
+     offsetof(cli_exr_opts, angles), offsetof(cli_exr_opts, count), NULL,   \
+     NULL, help_}
+
+/* Defaults: the library's, and the given angles. */
+void cli_exr_init(cli_exr_opts *a, int slice, const char *angle_option,
                   const double *angles, int count);
 
-/* A command's own options (--psi, --size, ...): 0 if taken, -1 after
- * printing what is wrong with the value. */
-typedef int (*cli_exr_option_fn)(cli_exr_args *a, const char *cmd,
-                                 const cli_option *opt, const char *value);
-
-/* The whole command: scans argv with options (the command's table, which
- * holds CLI_EXR_OPTIONS), the material options and own() for the rest,
- * builds the model and writes the file (slices: nonzero slice). Returns
- * the exit status. */
-int cli_exr_main(const cli_command *self, int argc, char **argv,
-                 const cli_option *options, cli_exr_option_fn own,
-                 cli_exr_args *a, int slice);
-
-/* The angle list given to a->angle_option (-1 and a message if
- * malformed). */
-int cli_exr_angles(cli_exr_args *a, const char *cmd, const char *value);
+/* The driver's hooks of both commands (cli_command). */
+int cli_exr_run(cli_base *b);
+void cli_exr_describe(cli_base *b);
+tsb_status cli_exr_work(cli_base *b, tsb_diag *diag);
+int cli_exr_failed(cli_base *b, tsb_status st, const tsb_diag *diag);
 
 #endif

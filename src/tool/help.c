@@ -1,15 +1,15 @@
 /* help.c - a command's --help, printed from the same option tables the
- * scanner reads, so it lists exactly what the command accepts. */
+ * parser reads, so it lists exactly what the command accepts. */
 #include "cli.h"
 
+#include "args.h"
 #include "options.h"
-#include "progress.h"
 
 #include <string.h>
 
 #define HELP_COLUMN 24 /* where the description of an option starts */
 
-static void print_option(FILE *out, const cli_option *o)
+static void print_option(FILE *out, const cli_opt *o)
 {
     char left[128];
     const char *text = o->help, *nl;
@@ -31,7 +31,7 @@ static void print_option(FILE *out, const cli_option *o)
     fprintf(out, "%s\n", text);
 }
 
-static void print_options(FILE *out, const cli_option *o)
+static void print_options(FILE *out, const cli_opt *o)
 {
     for (; o && o->name; o++)
         print_option(out, o);
@@ -40,27 +40,31 @@ static void print_options(FILE *out, const cli_option *o)
 void cli_help_print(const cli_command *cmd, FILE *out)
 {
     const cli_help *h = cmd->help;
-    static const cli_option help_option[] = {
-        {"-h", "--help", NULL, 0, "print this help and exit"},
-        {NULL, NULL, NULL, 0, NULL}};
-    int has_values = h->material || (h->options && h->options->name);
-    const cli_option *o;
+    static const cli_opt help_option[] = {
+        {"-h", "--help", CLI_FLAG, NULL, 0, 0, 0, 0, 0, NULL, NULL,
+         "print this help and exit"},
+        CLI_OPT_END};
+    const cli_opt *own = cmd->options[0];
+    int has_values = cmd->material || (own && own->name);
+    const cli_opt *o;
+    int i;
 
     fprintf(out, "usage: tsbrdf %s%s%s\n\n%s\n\n", cmd->name,
             h->usage[0] ? " " : "", h->usage, h->about);
     fputs("Options:\n", out);
-    print_options(out, h->options);
+    for (i = 0; i < CLI_MAX_TABLES && cmd->options[i]; i++)
+        print_options(out, cmd->options[i]);
     /* -q and -v, which every command takes; -v says what it adds here. */
     for (o = cli_report_options; o->name; o++) {
-        cli_option row = *o;
-        if (o->id == CLI_OPT_VERBOSE)
+        cli_opt row = *o;
+        if (strcmp(o->name, "-v") == 0)
             row.help = h->verbose ? h->verbose
                                   : "accepted, as by every command; this "
                                     "one has\nno details to add";
         print_option(out, &row);
     }
     print_options(out, help_option);
-    if (h->material) {
+    if (cmd->material) {
         fputs("\nMaterial options (values per channel take one number for "
               "all three, or R,G,B):\n",
               out);

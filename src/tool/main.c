@@ -1,7 +1,9 @@
-/* main.c - the tsbrdf program: the table of subcommands, the global
+/* main.c - the tsbrdf program: the list of subcommands, the global
  * options (--help, --version) and the one place the exit status is
  * decided, after stdout has been flushed and checked. */
 #include "cli.h"
+
+#include "driver.h"
 
 #include <tsbrdf.h>
 
@@ -9,25 +11,12 @@
 #include <signal.h>
 #include <string.h>
 
-static const cli_command commands[] = {
-    {"eval", cli_eval, "print rho (or eq. 23) at paper angles",
-     &cli_eval_help},
-    {"bake", cli_bake, "bake a MERL .binary table", &cli_bake_help},
-    {"lookup", cli_lookup, "read values back from a MERL .binary table",
-     &cli_lookup_help},
-    {"lobes", cli_lobes, "write EXR lobe images, one part per incidence angle",
-     &cli_lobes_help},
-    {"slice", cli_slice, "write EXR image slices (theta_h x theta_d) per phi_d",
-     &cli_slice_help},
-    {"info", cli_info, "describe a MERL table or an EXR file",
-     &cli_info_help},
-    {"albedo", cli_albedo, "directional-hemispherical reflectance per psi",
-     &cli_albedo_help},
-    {"plot", cli_plot, "draw the paper's figures as SVG", &cli_plot_help},
-    {"materials", cli_materials, "list the preset materials",
-     &cli_materials_help},
-    {"bench", cli_bench, "what each accuracy setting costs, and how accurate it is",
-     &cli_bench_help},
+/* In the order 'tsbrdf --help' lists them; each is defined in its file. */
+static const cli_command *const commands[] = {
+    &cli_eval_command,      &cli_bake_command,  &cli_lookup_command,
+    &cli_lobes_command,     &cli_slice_command, &cli_info_command,
+    &cli_albedo_command,    &cli_plot_command,  &cli_materials_command,
+    &cli_bench_command,
 };
 #define COMMAND_COUNT (sizeof commands / sizeof commands[0])
 
@@ -35,8 +24,8 @@ static const cli_command *find_command(const char *name)
 {
     size_t i;
     for (i = 0; i < COMMAND_COUNT; i++)
-        if (strcmp(commands[i].name, name) == 0)
-            return &commands[i];
+        if (strcmp(commands[i]->name, name) == 0)
+            return commands[i];
     return NULL;
 }
 
@@ -56,7 +45,7 @@ static void print_usage(FILE *out)
           "Commands:\n",
           out);
     for (i = 0; i < COMMAND_COUNT; i++)
-        fprintf(out, "  %-11s %s\n", commands[i].name, commands[i].summary);
+        fprintf(out, "  %-11s %s\n", commands[i]->name, commands[i]->summary);
     fputs("\nOptions:\n"
           "  -h, --help  print this help and exit\n"
           "  --version   print the version and exit\n\n"
@@ -126,7 +115,7 @@ static int dispatch(int argc, char **argv)
         cli_error(NULL, "unknown command '%s'", word);
         return cli_hint(NULL);
     }
-    return cmd->run(cmd, argc - 1, argv + 1);
+    return cli_drive(cmd, argc - 1, argv + 1);
 }
 
 int main(int argc, char **argv)

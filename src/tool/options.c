@@ -1,55 +1,63 @@
 /* options.c - the MATERIAL OPTIONS of every command (see options.h). */
 #include "options.h"
 
+#include "args.h"
 #include "numbers.h"
 #include "progress.h"
 
 #include <string.h>
 
-enum {
-    MAT_MATERIAL = 1000, /* apart from any command's own option ids */
-    MAT_C,
-    MAT_N,
-    MAT_K,
-    MAT_DIFFUSE,
-    MAT_G,
-    MAT_SPECULAR,
-    MAT_KS,
-    MAT_EFFECTS
-};
-
 /* The library's limits, spelled in help as the header defines them. */
 #define TSB_STR_(x) #x
 #define TSB_XSTR(x) TSB_STR_(x)
 
-const cli_option cli_material_options[] = {
-    {"--material", NULL, "NAME", MAT_MATERIAL,
+static int take_preset(void *opts, const char *cmd, const cli_opt *o,
+                       const char *value);
+static int take_specular(void *opts, const char *cmd, const cli_opt *o,
+                         const char *value);
+static int take_effects(void *opts, const char *cmd, const cli_opt *o,
+                        const char *value);
+
+/* A value per channel into m.FIELD, lower bound BOUND, m.has_FIELD set. */
+#define MAT_RGB(name_, arg_, bound_, field_, help_)                          \
+    {name_, NULL, CLI_RGB, arg_, bound_, 0, 0,                               \
+     offsetof(cli_base, mat.field_), offsetof(cli_base, mat.has_##field_),   \
+     NULL, NULL, help_}
+/* One of --g, --specular, --ks: the mode is the row's lo. */
+#define MAT_SPEC(name_, arg_, mode_, help_)                                  \
+    {name_, NULL, CLI_CALL, arg_, mode_, 0, 0, 0, 0, NULL, take_specular,    \
+     help_}
+
+const cli_opt cli_material_options[] = {
+    {"--material", NULL, CLI_CALL, "NAME", 0, 0, 0, 0, 0, NULL, take_preset,
      "start from preset NAME (default " TSB_DEFAULT_PRESET
      "; see 'tsbrdf\n"
      "materials'); wherever it stands, it is the base the\n"
      "options below change; it may be given only once"},
-    {"--c", NULL, "C", MAT_C,
+    {"--c", NULL, CLI_REAL, "C", CLI_NONNEG, 0, 0,
+     offsetof(cli_base, mat.c), offsetof(cli_base, mat.has_c), NULL, NULL,
      "facet slope constant of eq. 5, per degree,\n"
      "0 <= C <= " TSB_XSTR(TSB_MAX_C)},
-    {"--n", NULL, "N[,N,N]", MAT_N,
-     "real part of the index n - ik, per channel R,G,B,\n"
-     "0 < N <= " TSB_XSTR(TSB_MAX_INDEX)},
-    {"--k", NULL, "K[,K,K]", MAT_K, "absorption index k, 0 <= K <= " TSB_XSTR(TSB_MAX_INDEX)},
-    {"--diffuse", NULL, "R[,G,B]", MAT_DIFFUSE,
-     "diffuse reflectance rho_d, 1/sr, 0 <= R <= " TSB_XSTR(TSB_MAX_LEVEL)},
-    {"--g", NULL, "G[,G,G]", MAT_G,
-     "the paper's g (eq. 13): specular s = g * rho_d,\n"
-     "channel by channel, G >= 0"},
-    {"--specular", NULL, "S[,S,S]", MAT_SPECULAR,
-     "the specular constant s itself, 1/sr,\n"
-     "0 <= S <= " TSB_XSTR(TSB_MAX_LEVEL)},
-    {"--ks", NULL, "K[,K,K]", MAT_KS,
-     "normalized specular level: s = k_s / (4 Z(c)),\n"
-     "K >= 0; k_s <= 1 with fresnel off keeps the albedo <= 1"},
-    {"--effects", NULL, "LIST", MAT_EFFECTS,
+    MAT_RGB("--n", "N[,N,N]", CLI_POSITIVE, n,
+            "real part of the index n - ik, per channel R,G,B,\n"
+            "0 < N <= " TSB_XSTR(TSB_MAX_INDEX)),
+    MAT_RGB("--k", "K[,K,K]", CLI_NONNEG, k,
+            "absorption index k, 0 <= K <= " TSB_XSTR(TSB_MAX_INDEX)),
+    MAT_RGB("--diffuse", "R[,G,B]", CLI_NONNEG, diffuse,
+            "diffuse reflectance rho_d, 1/sr, 0 <= R <= " TSB_XSTR(TSB_MAX_LEVEL)),
+    MAT_SPEC("--g", "G[,G,G]", TSB_SPEC_G,
+             "the paper's g (eq. 13): specular s = g * rho_d,\n"
+             "channel by channel, G >= 0"),
+    MAT_SPEC("--specular", "S[,S,S]", TSB_SPEC_ABSOLUTE,
+             "the specular constant s itself, 1/sr,\n"
+             "0 <= S <= " TSB_XSTR(TSB_MAX_LEVEL)),
+    MAT_SPEC("--ks", "K[,K,K]", TSB_SPEC_KS,
+             "normalized specular level: s = k_s / (4 Z(c)),\n"
+             "K >= 0; k_s <= 1 with fresnel off keeps the albedo <= 1"),
+    {"--effects", NULL, CLI_CALL, "LIST", 0, 0, 0, 0, 0, NULL, take_effects,
      "exactly the terms that are on: a comma list of\n"
      "fresnel, masking, diffuse, or 'none'"},
-    {NULL, NULL, NULL, 0, NULL}};
+    CLI_OPT_END};
 
 void cli_material_init(cli_material_args *m)
 {
@@ -71,74 +79,68 @@ static void unknown_preset(const char *cmd, const char *name)
               list);
 }
 
-static int take_specular(cli_material_args *m, const char *cmd,
-                         const cli_option *opt, const char *value,
-                         tsb_spec_mode mode)
+static int take_preset(void *opts, const char *cmd, const cli_opt *o,
+                       const char *value)
 {
-    /* The three forms are one quantity: two of them would contradict
-     * each other, so this is an error rather than "last wins". */
-    if (m->spec_option && strcmp(m->spec_option, opt->name) != 0) {
-        cli_error(cmd, "%s and %s cannot be used together (both set the "
-                       "specular level)",
-                  m->spec_option, opt->name);
+    cli_material_args *m = &((cli_base *)opts)->mat;
+
+    (void)o;
+    /* It is the base whatever its position, so a second one could only
+     * be a mistake. */
+    if (m->preset) {
+        cli_error(cmd, "--material given twice ('%s' and '%s')", m->preset,
+                  value);
         return -1;
     }
-    if (cli_double_rgb(cmd, opt->name, value, CLI_NONNEG, m->spec) != 0)
+    if (!tsb_preset_find(value)) {
+        unknown_preset(cmd, value);
         return -1;
-    m->spec_option = opt->name;
-    m->spec_mode = mode;
+    }
+    m->preset = value;
     return 0;
 }
 
-int cli_material_take(cli_material_args *m, const char *cmd,
-                      const cli_option *opt, const char *value)
+static int take_specular(void *opts, const char *cmd, const cli_opt *o,
+                         const char *value)
 {
-    switch (opt->id) {
-    case MAT_MATERIAL:
-        /* It is the base whatever its position, so a second one could
-         * only be a mistake. */
-        if (m->preset) {
-            cli_error(cmd, "--material given twice ('%s' and '%s')",
-                      m->preset, value);
-            return -1;
-        }
-        if (!tsb_preset_find(value)) {
-            unknown_preset(cmd, value);
-            return -1;
-        }
-        m->preset = value;
-        return 0;
-    case MAT_C:
-        m->has_c = 1;
-        return cli_double(cmd, opt->name, value, CLI_NONNEG, &m->c);
-    case MAT_N:
-        m->has_n = 1;
-        return cli_double_rgb(cmd, opt->name, value, CLI_POSITIVE, m->n);
-    case MAT_K:
-        m->has_k = 1;
-        return cli_double_rgb(cmd, opt->name, value, CLI_NONNEG, m->k);
-    case MAT_DIFFUSE:
-        m->has_diffuse = 1;
-        return cli_double_rgb(cmd, opt->name, value, CLI_NONNEG, m->diffuse);
-    case MAT_G:
-        return take_specular(m, cmd, opt, value, TSB_SPEC_G);
-    case MAT_SPECULAR:
-        return take_specular(m, cmd, opt, value, TSB_SPEC_ABSOLUTE);
-    case MAT_KS:
-        return take_specular(m, cmd, opt, value, TSB_SPEC_KS);
-    case MAT_EFFECTS:
-        if (tsb_effects_parse(value, &m->effects) != TSB_OK) {
-            cli_error(cmd,
-                      "--effects: '%s' is not a list of fresnel, masking, "
-                      "diffuse (each at most once) or 'none'",
-                      value);
-            return -1;
-        }
-        m->has_effects = 1;
-        return 0;
+    cli_material_args *m = &((cli_base *)opts)->mat;
+
+    /* The three forms are one quantity: two of them would contradict
+     * each other, so this is an error rather than "last wins". */
+    if (m->spec_option && strcmp(m->spec_option, o->name) != 0) {
+        cli_error(cmd, "%s and %s cannot be used together (both set the "
+                       "specular level)",
+                  m->spec_option, o->name);
+        return -1;
     }
-    cli_error(cmd, "%s: not a material option", opt->name);
-    return -1;
+    if (cli_double_rgb(cmd, o->name, value, CLI_NONNEG, m->spec) != 0)
+        return -1;
+    m->spec_option = o->name;
+    m->spec_mode = (tsb_spec_mode)o->lo;
+    return 0;
+}
+
+static int take_effects(void *opts, const char *cmd, const cli_opt *o,
+                        const char *value)
+{
+    cli_material_args *m = &((cli_base *)opts)->mat;
+
+    (void)o;
+    if (tsb_effects_parse(value, &m->effects) != TSB_OK) {
+        cli_error(cmd,
+                  "--effects: '%s' is not a list of fresnel, masking, "
+                  "diffuse (each at most once) or 'none'",
+                  value);
+        return -1;
+    }
+    m->has_effects = 1;
+    return 0;
+}
+
+int cli_material_changed(const cli_material_args *m)
+{
+    return m->has_c || m->has_n || m->has_k || m->has_diffuse ||
+           m->has_effects || m->spec_option != NULL;
 }
 
 static void copy3(double to[TSB_CHANNELS], const double from[TSB_CHANNELS])

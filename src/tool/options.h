@@ -1,6 +1,6 @@
 /* options.h - the MATERIAL OPTIONS, the same for every command that takes
- * them: collected while scanning (cli_material_take, called by args.c),
- * then turned into a checked model in one fixed order
+ * them: one option table the parser (args.c) reads into the cli_base of
+ * the command, then turned into a checked model in one fixed order
  * (cli_material_build). */
 #ifndef TSB_CLI_OPTIONS_H
 #define TSB_CLI_OPTIONS_H
@@ -21,16 +21,15 @@ typedef struct cli_material_args {
     double spec[TSB_CHANNELS];
 } cli_material_args;
 
-/* The table of material options (for the scanner and the help). */
-extern const cli_option cli_material_options[];
+/* The table of material options (for the parser and the help); its
+ * fields are those of the cli_base (args.h). */
+extern const cli_opt cli_material_options[];
 
 /* Nothing given: the default preset as it is. */
 void cli_material_init(cli_material_args *m);
 
-/* Records one material option. Prints the problem and returns -1 on a bad
- * value or a conflict (the caller adds the usage hint). */
-int cli_material_take(cli_material_args *m, const char *cmd,
-                      const cli_option *opt, const char *value);
+/* Whether any option changed the preset. */
+int cli_material_changed(const cli_material_args *m);
 
 /* The start of the -v row of a command's help (cli_help.verbose) that
  * takes the material options: what cli_material_detail() prints. */

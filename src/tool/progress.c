@@ -13,31 +13,13 @@
 #include <omp.h> /* only to tell what the library's default will be */
 #endif
 
-/* help.c prints -v with the command's own cli_help.verbose instead. */
-const cli_option cli_report_options[] = {
-    {"-q", "--quiet", NULL, CLI_OPT_QUIET,
-     "print nothing on standard error but errors: no\n"
-     "progress, no details (it wins over -v)"},
-    {"-v", "--verbose", NULL, CLI_OPT_VERBOSE,
-     "print details on standard error, each line\n"
-     "'tsbrdf: CMD: ...'"},
-    {NULL, NULL, NULL, 0, NULL}};
-
 static int quiet = 0, verbose = 0, forced = 0;
 
-void cli_report_take(int id)
+void cli_report_init(int q, int v, int f)
 {
-    switch (id) {
-    case CLI_OPT_QUIET:
-        quiet = 1;
-        break;
-    case CLI_OPT_VERBOSE:
-        verbose = 1;
-        break;
-    case CLI_OPT_PROGRESS:
-        forced = 1;
-        break;
-    }
+    quiet = q != 0;
+    verbose = v != 0;
+    forced = f != 0;
 }
 
 int cli_verbose(void)

@@ -2,11 +2,11 @@
  * errors: the detail of -v, the silence of -q, and the progress bar of
  * long work (bake, lobes, slice, bench).
  *
- * -q, -v and --progress are taken by the scanner (args.c) for every
+ * -q, -v and --progress are read by the parser (args.c) for every
  * command, wherever they stand, and hold for the whole run (one command
  * per process, so the state lives here, as the signal flag does in
- * signals.c). -q wins over -v and --progress, whatever the order: a
- * script that asks for quiet gets it.
+ * signals.c; the driver hands them over). -q wins over -v and
+ * --progress, whatever the order: a script that asks for quiet gets it.
  *
  * The bar is drawn only if standard error is a terminal or --progress was
  * given, never with -q, and only once the work has taken longer than a
@@ -22,27 +22,10 @@
 
 #include <stdarg.h>
 
-/* Option ids the scanner handles itself (apart from the commands' own,
- * the EXR options from 500 and the material options from 1000). */
-enum { CLI_OPT_QUIET = 900, CLI_OPT_VERBOSE, CLI_OPT_PROGRESS };
-
-/* -q and -v, which every command takes (help.c lists them). */
-extern const cli_option cli_report_options[];
-
-/* The row of --progress, for the option table of a command with long
- * work: only those list it and accept it. */
-#define CLI_PROGRESS_OPTION                                                  \
-    {"--progress", NULL, NULL, CLI_OPT_PROGRESS,                             \
-     "show the progress bar even when standard error is\n"                   \
-     "not a terminal, as lines 'tsbrdf: CMD: N% (T s)' at\n"                 \
-     "each 10%; as on a terminal, nothing is shown before\n"                 \
-     "the work has taken 0.3 s ($TSB_PROGRESS_DELAY\n"                       \
-     "seconds if set); -q wins"}
-
 #define CLI_PROGRESS_DELAY 0.3 /* seconds before the bar appears */
 
-/* Records -q, -v or --progress (one of the ids above). */
-void cli_report_take(int id);
+/* Records -q, -v and --progress (nonzero: given) for the whole run. */
+void cli_report_init(int quiet, int verbose, int forced);
 
 /* -v was given and -q was not: the caller may prepare details. */
 int cli_verbose(void);

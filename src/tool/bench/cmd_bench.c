@@ -16,12 +16,7 @@
 #include "bench.h"
 #include "cli.h"
 
-#include "args.h"
-#include "numbers.h"
-#include "options.h"
-#include "progress.h"
-#include "signals.h"
-#include "svg.h"
+#include "driver.h"
 
 #include <tsbrdf.h>
 
@@ -39,49 +34,53 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-enum {
-    BENCH_THREADS = 1,
-    BENCH_SUPERSAMPLE,
-    BENCH_REPEAT,
-    BENCH_CSV,
-    BENCH_PLOT,
-    BENCH_QUICK
-};
+typedef struct bench_opts {
+    cli_base base;
+    bench_plan plan; /* the table fills it; 0: not given */
+    bench b;
+} bench_opts;
 
+/* A list of up to BENCH_LIST_MAX integers in [1, hi] into plan.FIELD. */
+#define BENCH_LIST(name_, hi_, field_, help_)                                \
+    {name_, NULL, CLI_INTS, "LIST", 1, hi_, BENCH_LIST_MAX,                  \
+     offsetof(bench_opts, plan.field_), offsetof(bench_opts, plan.n##field_),\
+     NULL, NULL, help_}
 
+static const cli_opt bench_options[] = {
+    {.name = "--csv", .type = CLI_FLAG, .field = offsetof(bench_opts, plan.csv),
+     .help = "print the table as CSV: the header\n"
+             "task,setting,seconds,bytes,max_rel_err,rms_rel_err\n"
+             "then one line per row, empty where a column does not\n"
+             "apply (no 'references:' section)"},
+    {.name = "--plot", .type = CLI_FILE, .arg = "FILE.svg",
+     .field = offsetof(bench_opts, plan.plot),
+     .help = "also draw max_rel_err against seconds (log-log), one\n"
+             "series per task that has errors, points labelled by\n"
+             "setting, dashed lines at DBL_EPSILON and 2^-11 (half);\n"
+             "rows without errors (all on) are not drawn. Written\n"
+             "beside FILE.svg and renamed over it at the end"},
+    {.name = "--quick", .type = CLI_FLAG,
+     .field = offsetof(bench_opts, plan.quick),
+     .help = "much smaller sizes and counts (a second or two, for\n"
+             "tests): 10^4 pairs, 200 bins, lobes at N = 64, 128\n"
+             "(N = 128 for the other lobes rows, 2500 points per\n"
+             "psi), albedo to 256 vs 1024, supersample list 1,2,\n"
+             "--repeat 1, unless given"},
+    {.name = "--repeat", .type = CLI_INT, .arg = "N", .lo = 1,
+     .hi = BENCH_REPEAT_MAX, .field = offsetof(bench_opts, plan.repeat),
+     .help = "runs per timing, 1 to 1000, of which the median\n"
+             "is printed (default 3)"},
+    BENCH_LIST("--threads-list", TSB_MAX_THREADS, threads,
+               "thread counts of the merl-threads rows, comma-\n"
+               "separated, each 1 to 1024, at most 16 (default 1,2)"),
+    BENCH_LIST("--supersample-list", TSB_MAX_SUPERSAMPLE, supersample,
+               "supersampling levels N of the merl-* rows, each 1\n"
+               "to 16, at most 16 of them; 1 is the bin centre\n"
+               "(default 1,2,3,4)"),
+    CLI_OPT_PROGRESS,
+    CLI_OPT_END};
 
-static const cli_option bench_options[] = {
-    {"--csv", NULL, NULL, BENCH_CSV,
-     "print the table as CSV: the header\n"
-     "task,setting,seconds,bytes,max_rel_err,rms_rel_err\n"
-     "then one line per row, empty where a column does not\n"
-     "apply (no 'references:' section)"},
-    {"--plot", NULL, "FILE.svg", BENCH_PLOT,
-     "also draw max_rel_err against seconds (log-log), one\n"
-     "series per task that has errors, points labelled by\n"
-     "setting, dashed lines at DBL_EPSILON and 2^-11 (half);\n"
-     "rows without errors (all on) are not drawn. Written\n"
-     "beside FILE.svg and renamed over it at the end"},
-    {"--quick", NULL, NULL, BENCH_QUICK,
-     "much smaller sizes and counts (a second or two, for\n"
-     "tests): 10^4 pairs, 200 bins, lobes at N = 64, 128\n"
-     "(N = 128 for the other lobes rows, 2500 points per\n"
-     "psi), albedo to 256 vs 1024, supersample list 1,2,\n"
-     "--repeat 1, unless given"},
-    {"--repeat", NULL, "N", BENCH_REPEAT,
-     "runs per timing, 1 to 1000, of which the median\n"
-     "is printed (default 3)"},
-    {"--threads-list", NULL, "LIST", BENCH_THREADS,
-     "thread counts of the merl-threads rows, comma-\n"
-     "separated, each 1 to 1024, at most 16 (default 1,2)"},
-    {"--supersample-list", NULL, "LIST", BENCH_SUPERSAMPLE,
-     "supersampling levels N of the merl-* rows, each 1\n"
-     "to 16, at most 16 of them; 1 is the bin centre\n"
-     "(default 1,2,3,4)"},
-    CLI_PROGRESS_OPTION,
-    {NULL, NULL, NULL, 0, NULL}};
-
-const cli_help cli_bench_help = {
+static const cli_help help = {
     "[MATERIAL OPTIONS] [--csv] [--plot FILE.svg] [--quick]\n"
     "                    [--repeat N] [--threads-list LIST]\n"
     "                    [--supersample-list LIST] [--progress]",
@@ -133,7 +132,6 @@ const cli_help cli_bench_help = {
     "terminal, or --progress) counts the rows; within a bake or a lobes\n"
     "write it follows the library, elsewhere it moves when a row is done\n"
     "(the albedo reference is one long step).",
-    bench_options, 1,
     "  0  the table was printed (and the plot written)\n"
     "  1  memory, the temporary directory, a write or the plot failed, or\n"
     "     it was interrupted by SIGINT or SIGTERM\n"
@@ -142,21 +140,21 @@ const cli_help cli_bench_help = {
     "then the temporary directory, the sizes and counts\n"
     "of the run, and at the end its time"};
 
-static void plan_defaults(bench_plan *p, int threads_given, int ss_given,
-                          int repeat_given)
+/* What the options left at 0 (not given) and what --quick decides. */
+static void plan_defaults(bench_plan *p)
 {
-    if (!threads_given) {
+    if (p->nthreads == 0) {
         p->threads[0] = 1;
         p->threads[1] = 2;
         p->nthreads = 2;
     }
-    if (!ss_given) {
+    if (p->nsupersample == 0) {
         int i, n = p->quick ? 2 : 4;
         for (i = 0; i < n; i++)
             p->supersample[i] = i + 1;
         p->nsupersample = n;
     }
-    if (!repeat_given)
+    if (p->repeat == 0)
         p->repeat = p->quick ? 1 : 3;
     p->eval_pairs = p->quick ? 10000 : 1000000;
     p->merl_pairs = p->quick ? 10000 : 100000;
@@ -258,107 +256,71 @@ done:
     return rc;
 }
 
-int cli_bench(const cli_command *self, int argc, char **argv)
+static int run_bench(cli_base *base)
 {
-    const char *cmd = self->name, *value;
-    const cli_option *opt;
-    cli_material_args mat;
-    cli_arg_kind kind;
-    cli_args args;
-    cli_progress progress;
-    bench_plan plan;
-    bench b;
+    bench_opts *o = (bench_opts *)base;
+    const char *cmd = base->cmd;
+    bench_plan *plan = &o->plan;
+    bench *b = &o->b;
     char material[96];
-    int rc, rc2, threads_given = 0, ss_given = 0, repeat_given = 0;
+    int rc, rc2;
 
-    memset(&plan, 0, sizeof plan);
-    memset(&b, 0, sizeof b);
-    cli_material_init(&mat);
-    cli_args_init(&args, self, argc, argv, bench_options, &mat, 0);
-    while ((kind = cli_args_next(&args, &opt, &value)) == CLI_ARG_OPTION) {
-        int bad = 0;
-        switch (opt->id) {
-        case BENCH_THREADS:
-            bad = cli_int_list(cmd, opt->name, value, 1, TSB_MAX_THREADS,
-                               plan.threads, BENCH_LIST_MAX, &plan.nthreads);
-            threads_given = 1;
-            break;
-        case BENCH_SUPERSAMPLE:
-            bad = cli_int_list(cmd, opt->name, value, 1, TSB_MAX_SUPERSAMPLE,
-                               plan.supersample, BENCH_LIST_MAX,
-                               &plan.nsupersample);
-            ss_given = 1;
-            break;
-        case BENCH_REPEAT:
-            bad = cli_int(cmd, opt->name, value, 1, BENCH_REPEAT_MAX,
-                          &plan.repeat);
-            repeat_given = 1;
-            break;
-        case BENCH_CSV:
-            plan.csv = 1;
-            break;
-        case BENCH_PLOT:
-            if (value[0] == '\0')
-                return cli_usage(cmd, "--plot: the file name is empty");
-            plan.plot = value;
-            break;
-        case BENCH_QUICK:
-            plan.quick = 1;
-            break;
-        }
-        if (bad)
-            return cli_hint(cmd);
-    }
-    if (kind != CLI_ARG_END)
-        return kind == CLI_ARG_HELP ? CLI_OK : CLI_USAGE;
-    plan_defaults(&plan, threads_given, ss_given, repeat_given);
-    b.cmd = cmd;
-    b.plan = &plan;
-    if ((rc = cli_material_build(&mat, cmd, TSB_PATH_VECTOR, &b.model)) !=
-            CLI_OK ||
-        (rc = cli_material_build(&mat, cmd, TSB_PATH_PAPER, &b.paper)) !=
-            CLI_OK)
+    plan_defaults(plan);
+    b->cmd = cmd;
+    b->plan = plan;
+    if ((rc = cli_material_build(&base->mat, cmd, TSB_PATH_VECTOR,
+                                 &b->model)) != CLI_OK ||
+        (rc = cli_material_build(&base->mat, cmd, TSB_PATH_PAPER,
+                                 &b->paper)) != CLI_OK)
         return rc;
-    cli_material_detail(&mat, cmd, &b.model);
+    cli_material_detail(&base->mat, cmd, &b->model);
     cli_detail(cmd, "path paper too, for the G and rho rows");
     snprintf(material, sizeof material, "%s%s",
-             mat.preset ? mat.preset : TSB_DEFAULT_PRESET,
-             mat.has_c || mat.has_n || mat.has_k || mat.has_diffuse ||
-                     mat.has_effects || mat.spec_option
-                 ? " as changed by the options"
-                 : "");
-    if (plan.plot && !plot_target_ok(cmd, plan.plot))
+             base->mat.preset ? base->mat.preset : TSB_DEFAULT_PRESET,
+             cli_material_changed(&base->mat) ? " as changed by the options"
+                                              : "");
+    if (plan->plot && !plot_target_ok(cmd, plan->plot))
         return CLI_FAIL;
-    if (cli_signals_install() != 0) {
-        cli_error(cmd, "cannot install signal handlers: %s",
-                  strerror(errno));
-        return CLI_FAIL;
+    b->times = malloc(sizeof(double) * (size_t)plan->repeat);
+    b->rows = malloc(sizeof *b->rows * BENCH_MAX_ROWS);
+    if (!b->times || !b->rows) {
+        free(b->times);
+        free(b->rows);
+        return failed(b, "bench", TSB_ERR_NOMEM, NULL);
     }
-    b.times = malloc(sizeof(double) * (size_t)plan.repeat);
-    b.rows = malloc(sizeof *b.rows * BENCH_MAX_ROWS);
-    if (!b.times || !b.rows) {
-        free(b.times);
-        free(b.rows);
-        return failed(&b, "bench", TSB_ERR_NOMEM, NULL);
+    b->rows_total = count_rows(plan);
+    b->progress = &base->progress;
+    if ((rc = cli_work_start(base)) != CLI_OK) {
+        free(b->times);
+        free(b->rows);
+        return rc;
     }
-    b.rows_total = count_rows(&plan);
-    b.progress = &progress;
-    cli_progress_begin(&progress, cmd);
-    rc = make_dir(&b);
+    rc = make_dir(b);
     if (rc == CLI_OK) {
-        describe_plan(&b);
-        rc = run(&b, material);
+        describe_plan(b);
+        rc = run(b, material);
     }
-    cli_progress_end(&progress, rc == CLI_OK); /* if run() did not */
-    rc2 = remove_dir(&b);
+    cli_progress_end(&base->progress, rc == CLI_OK); /* if run() did not */
+    rc2 = remove_dir(b);
     if (rc == CLI_OK && rc2 == CLI_OK)
-        cli_detail(cmd, "done in %.1f s", cli_progress_elapsed(&progress));
+        cli_detail(cmd, "done in %.1f s",
+                   cli_progress_elapsed(&base->progress));
     if (rc == CLI_OK)
         rc = rc2;
-    free(b.merl_path);
-    free(b.lobes_path);
-    free(b.times);
-    free(b.rows);
+    free(b->merl_path);
+    free(b->lobes_path);
+    free(b->times);
+    free(b->rows);
     return rc;
 }
 
+/* Its work is many library calls, each with its own ending (bench.h):
+ * run_bench() starts the signal handlers and the bar itself. */
+const cli_command cli_bench_command = {
+    .name = "bench",
+    .summary = "what each accuracy setting costs, and how accurate it is",
+    .help = &help,
+    .options = {bench_options},
+    .material = 1,
+    .size = sizeof(bench_opts),
+    .run = run_bench};

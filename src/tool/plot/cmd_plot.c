@@ -5,9 +5,8 @@
  * (Figs. 7, 10) or tsb_eval_deg (eq. 12). */
 #include "cli.h"
 
-#include "args.h"
+#include "driver.h"
 #include "numbers.h"
-#include "options.h"
 #include "svg.h"
 
 #include <tsbrdf.h>
@@ -16,16 +15,6 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
-
-enum {
-    PLOT_OUTPUT = 1,
-    PLOT_FIGURE,
-    PLOT_PSI,
-    PLOT_PHI,
-    PLOT_CHANNEL,
-    PLOT_PATH,
-    PLOT_YMAX
-};
 
 /* In the order of the names of --figure. */
 typedef enum figure { FIG_RATIO = 0, FIG_G_OVER_COS, FIG_RHO } figure;
@@ -47,37 +36,65 @@ typedef enum figure { FIG_RATIO = 0, FIG_G_OVER_COS, FIG_RHO } figure;
 #define U_RHO "\xcf\x81"
 #define U_DEG "\xc2\xb0"
 
-static const cli_option plot_options[] = {
-    {"-o", "--output", "FILE.svg", PLOT_OUTPUT,
-     "write the plot to FILE.svg (required); it is\n"
-     "replaced only once the whole file is written"},
-    {"--figure", NULL, "NAME", PLOT_FIGURE,
-     "what is plotted (required): 'ratio', eq. 23\n"
-     "(Figs. 8, 9, 11); 'g-over-cos', G / cos theta\n"
-     "(Figs. 7, 10); 'rho', the BRDF of eq. 12 in 1/sr"},
-    {"--psi", NULL, "LIST", PLOT_PSI,
-     "incidence angles in degrees, each in [0, 90), no\n"
-     "two alike as %g prints them, one curve each\n"
-     "(default 10,45,60,75, the set of Figs. 2 and 8;\n"
-     "with --phi 30,60,75, that of Figs. 10 and 11)"},
-    {"--phi", NULL, "LIST", PLOT_PHI,
-     "azimuths in degrees, each in [0, 180], no two\n"
-     "alike as %g prints them: theta from 0 to 90 at\n"
-     "each, one curve per psi and phi (Figs. 10, 11);\n"
-     "default: the plane of incidence, theta from -90\n"
-     "to 90"},
-    {"--channel", NULL, "R|G|B", PLOT_CHANNEL,
-     "the colour channel of ratio and rho (default R)"},
-    {"--path", NULL, "paper|vector", PLOT_PATH,
-     "how G / (cos psi cos theta) is computed: 'paper',\n"
-     "eq. 14 with Table I and eqs. 21, as the paper drew\n"
-     "its figures (default), or 'vector', the closed form"},
-    {"--ymax", NULL, "Y", PLOT_YMAX,
-     "the top of the y axis, Y > 0; curves are clipped\n"
-     "there (default: from the data)"},
-    {NULL, NULL, NULL, 0, NULL}};
+/* What the command was asked for. */
+typedef struct plot_job {
+    cli_base base;
+    figure fig;
+    int fig_index;  /* --figure: an index of figures[], -1: not given */
+    int path;       /* --path: an index of paths[]                    */
+    double ymax;    /* --ymax, 0: from the data                       */
+    tsb_model model;
+    int channel;
+    double psi[MAX_CURVES], phi[MAX_CURVES];
+    int npsi, nphi; /* npsi = 0: not given; nphi = 0: the plane of
+                       incidence */
+} plot_job;
 
-const cli_help cli_plot_help = {
+static const char *const figures[] = {"ratio", "g-over-cos", "rho", NULL};
+static const char *const channels[] = {"R", "G", "B", NULL};
+static const char *const paths[] = {"paper", "vector", NULL};
+
+/* A list of angles; check_angles() checks them once all are read. */
+#define PLOT_ANGLES(name_, field_, help_)                                    \
+    {name_, NULL, CLI_REALS, "LIST", CLI_NONNEG, 0, MAX_CURVES,              \
+     offsetof(plot_job, field_), offsetof(plot_job, n##field_), NULL, NULL,  \
+     help_}
+
+static const cli_opt plot_options[] = {
+    CLI_OPT_OUTPUT("FILE.svg",
+                   "write the plot to FILE.svg (required); it is\n"
+                   "replaced only once the whole file is written"),
+    {.name = "--figure", .type = CLI_ENUM, .arg = "NAME", .names = figures,
+     .field = offsetof(plot_job, fig_index),
+     .help = "what is plotted (required): 'ratio', eq. 23\n"
+             "(Figs. 8, 9, 11); 'g-over-cos', G / cos theta\n"
+             "(Figs. 7, 10); 'rho', the BRDF of eq. 12 in 1/sr"},
+    PLOT_ANGLES("--psi", psi,
+                "incidence angles in degrees, each in [0, 90), no\n"
+                "two alike as %g prints them, one curve each\n"
+                "(default 10,45,60,75, the set of Figs. 2 and 8;\n"
+                "with --phi 30,60,75, that of Figs. 10 and 11)"),
+    PLOT_ANGLES("--phi", phi,
+                "azimuths in degrees, each in [0, 180], no two\n"
+                "alike as %g prints them: theta from 0 to 90 at\n"
+                "each, one curve per psi and phi (Figs. 10, 11);\n"
+                "default: the plane of incidence, theta from -90\n"
+                "to 90"),
+    {.name = "--channel", .type = CLI_ENUM, .arg = "R|G|B", .names = channels,
+     .field = offsetof(plot_job, channel),
+     .help = "the colour channel of ratio and rho (default R)"},
+    {.name = "--path", .type = CLI_ENUM, .arg = "paper|vector", .names = paths,
+     .field = offsetof(plot_job, path),
+     .help = "how G / (cos psi cos theta) is computed: 'paper',\n"
+             "eq. 14 with Table I and eqs. 21, as the paper drew\n"
+             "its figures (default), or 'vector', the closed form"},
+    {.name = "--ymax", .type = CLI_REAL, .arg = "Y", .lo = CLI_POSITIVE,
+     .field = offsetof(plot_job, ymax),
+     .help = "the top of the y axis, Y > 0; curves are clipped\n"
+             "there (default: from the data)"},
+    CLI_OPT_END};
+
+static const cli_help help = {
     "[MATERIAL OPTIONS] -o FILE.svg --figure ratio|g-over-cos|rho\n"
     "                   [--psi LIST] [--phi LIST] [--channel R|G|B]\n"
     "                   [--path paper|vector] [--ymax Y]",
@@ -108,7 +125,6 @@ const cli_help cli_plot_help = {
     "beside FILE.svg and renamed over it at the end: on failure nothing is\n"
     "left and a FILE.svg that existed is unchanged. Nothing is printed on\n"
     "success.",
-    plot_options, 1,
     "  0  FILE.svg holds the plot\n"
     "  1  the file could not be written (its directory missing or not\n"
     "     writable, FILE.svg a directory, disk full, ...), or a curve has no\n"
@@ -117,16 +133,6 @@ const cli_help cli_plot_help = {
     "     missing, an angle out of range or given twice, more than "
     TSB_XSTR(MAX_CURVES) " curves",
     CLI_VERBOSE_MATERIAL("plot")};
-
-/* What the command was asked for. */
-typedef struct plot_job {
-    const char *cmd;
-    figure fig;
-    tsb_model model;
-    int channel;
-    double psi[MAX_CURVES], phi[MAX_CURVES];
-    int npsi, nphi; /* nphi = 0: the plane of incidence */
-} plot_job;
 
 /* The value plotted at (psi; theta, phi). */
 static tsb_status value_at(const plot_job *j, double psi, double theta,
@@ -172,7 +178,7 @@ static int sample_curve(const plot_job *j, double psi, double phi,
         } else if (st != TSB_OK) {
             char what[64];
             snprintf(what, sizeof what, "psi = %g, theta = %g", psi, theta);
-            return cli_status(j->cmd, what, st, NULL);
+            return cli_status(j->base.cmd, what, st, NULL);
         } else {
             (*finite)++;
         }
@@ -240,9 +246,7 @@ static int add_notes(svg_plot *p, const plot_job *j,
     static const char *const names[TSB_CHANNELS] = {"R", "G", "B"};
     const tsb_material *m = &j->model.mat;
     const int c = j->channel;
-    int bad = 0, changed = mat->has_c || mat->has_n || mat->has_k ||
-                           mat->has_diffuse || mat->has_effects ||
-                           mat->spec_option != NULL;
+    int bad = 0, changed = cli_material_changed(mat);
 
     if (j->fig == FIG_G_OVER_COS) {
         add_note(p, &bad, "geometry alone: the same for");
@@ -304,7 +308,7 @@ static svg_plot *make_plot(const plot_job *j, const cli_material_args *mat,
                                 : U_THETA ", degrees",
                        SVG_LINEAR, y_labels[j->fig], SVG_LINEAR);
     if (!p) {
-        *rc = cli_status(j->cmd, "SVG", TSB_ERR_NOMEM, NULL);
+        *rc = cli_status(j->base.cmd, "SVG", TSB_ERR_NOMEM, NULL);
         return NULL;
     }
     bad = svg_plot_set_range(p, SVG_X, in_plane ? -90.0 : 0.0, 90.0) != 0 ||
@@ -326,7 +330,7 @@ static svg_plot *make_plot(const plot_job *j, const cli_material_args *mat,
             if (finite == 0) {
                 /* Only eq. 23 whose reference is 0 (no specular level and
                  * no diffuse term): no sample has a value, nothing to draw. */
-                cli_error(j->cmd,
+                cli_error(j->base.cmd,
                           "psi = %g: eq. 23 has no value at any theta: the "
                           "reference rho(psi; psi, 0) is 0",
                           j->psi[a]);
@@ -348,95 +352,53 @@ static svg_plot *make_plot(const plot_job *j, const cli_material_args *mat,
         bad = add_notes(p, j, mat);
     if (bad) {
         svg_plot_free(p);
-        *rc = cli_status(j->cmd, "SVG", TSB_ERR_NOMEM, NULL);
+        *rc = cli_status(j->base.cmd, "SVG", TSB_ERR_NOMEM, NULL);
         return NULL;
     }
     *rc = CLI_OK;
     return p;
 }
 
-int cli_plot(const cli_command *self, int argc, char **argv)
+static void init(cli_base *b)
 {
-    static const char *const figures[] = {"ratio", "g-over-cos", "rho", NULL};
-    static const char *const channels[] = {"R", "G", "B", NULL};
-    static const char *const paths[] = {"paper", "vector", NULL};
+    ((plot_job *)b)->fig_index = -1;
+}
+
+static int run(cli_base *b)
+{
     static const double fig8[] = {10.0, 45.0, 60.0, 75.0};
     static const double fig11[] = {30.0, 60.0, 75.0};
-    const char *cmd = self->name, *value, *output = NULL;
-    const cli_option *opt;
-    cli_material_args mat;
-    cli_arg_kind kind;
-    cli_args args;
-    plot_job job;
+    const char *cmd = b->cmd;
+    plot_job *job = (plot_job *)b;
     svg_plot *plot;
     char why[600];
-    double ymax = 0.0;
-    int fig = -1, path = 0, psi_given = 0, rc;
+    int rc;
 
-    memset(&job, 0, sizeof job);
-    job.cmd = cmd;
-    cli_material_init(&mat);
-    cli_args_init(&args, self, argc, argv, plot_options, &mat, 0);
-    while ((kind = cli_args_next(&args, &opt, &value)) == CLI_ARG_OPTION) {
-        int bad = 0;
-        switch (opt->id) {
-        case PLOT_OUTPUT:
-            output = value;
-            break;
-        case PLOT_FIGURE:
-            bad = cli_choice(cmd, opt->name, value, figures, &fig);
-            break;
-        case PLOT_PSI:
-            bad = cli_double_list(cmd, opt->name, value, CLI_NONNEG, job.psi,
-                                  MAX_CURVES, &job.npsi);
-            psi_given = 1;
-            break;
-        case PLOT_PHI:
-            bad = cli_double_list(cmd, opt->name, value, CLI_NONNEG, job.phi,
-                                  MAX_CURVES, &job.nphi);
-            break;
-        case PLOT_CHANNEL:
-            bad = cli_choice(cmd, opt->name, value, channels, &job.channel);
-            break;
-        case PLOT_PATH:
-            bad = cli_choice(cmd, opt->name, value, paths, &path);
-            break;
-        case PLOT_YMAX:
-            bad = cli_double(cmd, opt->name, value, CLI_POSITIVE, &ymax);
-            break;
-        }
-        if (bad)
-            return cli_hint(cmd);
-    }
-    if (kind != CLI_ARG_END)
-        return kind == CLI_ARG_HELP ? CLI_OK : CLI_USAGE;
-    if ((rc = cli_output_check(cmd, output, ".svg")) != CLI_OK)
+    if ((rc = cli_output_check(cmd, b->output, ".svg")) != CLI_OK)
         return rc;
-    if (fig < 0)
+    if (job->fig_index < 0)
         return cli_usage(cmd, "no figure (give --figure ratio, g-over-cos or rho)");
-    job.fig = (figure)fig;
-    if (!psi_given) {
-        const double *d = job.nphi ? fig11 : fig8;
-        job.npsi = job.nphi ? 3 : 4;
-        memcpy(job.psi, d, sizeof *d * (size_t)job.npsi);
+    job->fig = (figure)job->fig_index;
+    if (job->npsi == 0) {
+        const double *d = job->nphi ? fig11 : fig8;
+        job->npsi = job->nphi ? 3 : 4;
+        memcpy(job->psi, d, sizeof *d * (size_t)job->npsi);
     }
-    if ((rc = check_angles(cmd, "--psi", job.psi, job.npsi, 90.0, 0)) != CLI_OK ||
-        (rc = check_angles(cmd, "--phi", job.phi, job.nphi, 180.0, 1)) != CLI_OK)
+    if ((rc = check_angles(cmd, "--psi", job->psi, job->npsi, 90.0, 0)) != CLI_OK ||
+        (rc = check_angles(cmd, "--phi", job->phi, job->nphi, 180.0, 1)) != CLI_OK)
         return rc;
-    if (job.npsi * (job.nphi ? job.nphi : 1) > MAX_CURVES)
+    if (job->npsi * (job->nphi ? job->nphi : 1) > MAX_CURVES)
         return cli_usage(cmd, "%d psi times %d phi is more than %d curves",
-                         job.npsi, job.nphi, MAX_CURVES);
-    rc = cli_material_build(&mat, cmd,
-                            path == 0 ? TSB_PATH_PAPER : TSB_PATH_VECTOR,
-                            &job.model);
+                         job->npsi, job->nphi, MAX_CURVES);
+    rc = cli_model(b, job->path == 0 ? TSB_PATH_PAPER : TSB_PATH_VECTOR,
+                   &job->model);
     if (rc != CLI_OK)
         return rc;
-    cli_material_detail(&mat, cmd, &job.model);
 
-    plot = make_plot(&job, &mat, ymax, &rc);
+    plot = make_plot(job, &b->mat, job->ymax, &rc);
     if (!plot)
         return rc;
-    rc = svg_plot_save(plot, output, why, sizeof why);
+    rc = svg_plot_save(plot, b->output, why, sizeof why);
     svg_plot_free(plot);
     if (rc != 0) {
         cli_error(cmd, "%s", why);
@@ -444,3 +406,13 @@ int cli_plot(const cli_command *self, int argc, char **argv)
     }
     return CLI_OK;
 }
+
+const cli_command cli_plot_command = {
+    .name = "plot",
+    .summary = "draw the paper's figures as SVG",
+    .help = &help,
+    .options = {plot_options},
+    .material = 1,
+    .size = sizeof(plot_job),
+    .init = init,
+    .run = run};

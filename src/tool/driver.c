@@ -1,0 +1,85 @@
+/* driver.c - runs a subcommand (see driver.h). */
+#include "driver.h"
+
+#include "signals.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+int cli_model(cli_base *b, tsb_path path, tsb_model *model)
+{
+    int rc = cli_material_build(&b->mat, b->cmd, path, model);
+    if (rc == CLI_OK)
+        cli_material_detail(&b->mat, b->cmd, model);
+    return rc;
+}
+
+int cli_work_start(cli_base *b)
+{
+    if (cli_signals_install() != 0) {
+        cli_error(b->cmd, "cannot install signal handlers: %s",
+                  strerror(errno));
+        return CLI_FAIL;
+    }
+    if (b->self->describe)
+        b->self->describe(b);
+    cli_progress_begin(&b->progress, b->cmd);
+    return CLI_OK;
+}
+
+/* work() under the signal handlers and the bar, and its ending. */
+static int long_work(cli_base *b)
+{
+    const cli_command *cmd = b->self;
+    tsb_diag diag;
+    tsb_status st;
+    int rc = cli_work_start(b);
+
+    if (rc != CLI_OK)
+        return rc;
+    diag.message[0] = '\0';
+    st = cmd->work(b, &diag);
+    cli_progress_end(&b->progress, st == TSB_OK);
+    /* A signal that came after the last progress call finds the file
+     * complete and renamed: then the work has succeeded and it stays. */
+    if (st == TSB_OK) {
+        cli_detail_written(b->cmd, b->output,
+                           cli_progress_elapsed(&b->progress));
+        return CLI_OK;
+    }
+    if (st == TSB_ERR_CANCELLED || cli_interrupted()) {
+        cli_error(b->cmd, "interrupted");
+        return CLI_FAIL;
+    }
+    if (cmd->failed)
+        return cmd->failed(b, st, &diag);
+    return cli_status(b->cmd, b->output, st, &diag);
+}
+
+int cli_drive(const cli_command *cmd, int argc, char **argv)
+{
+    cli_base *b = calloc(1, cmd->size);
+    int rc;
+
+    if (!b) {
+        cli_error(cmd->name, "out of memory");
+        return CLI_FAIL;
+    }
+    b->self = cmd;
+    b->cmd = cmd->name;
+    cli_material_init(&b->mat);
+    if (cmd->init)
+        cmd->init(b);
+    rc = cli_parse(b, argc, argv);
+    if (rc < 0) {
+        rc = CLI_OK; /* the help was printed */
+    } else if (rc == CLI_OK) {
+        cli_report_init(b->quiet, b->verbose, b->progress_forced);
+        rc = cmd->run(b);
+        if (rc == CLI_OK && cmd->work)
+            rc = long_work(b);
+    }
+    free(b);
+    return rc;
+}

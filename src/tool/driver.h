@@ -1,0 +1,30 @@
+/* driver.h - the one command driver: every subcommand is its option
+ * tables and a run function (cli_command, cli.h), and this runs it: a
+ * zeroed options struct, the command's defaults, the parser (args.c), -q
+ * -v --progress for the whole run, the command's run(), and for long work
+ * the signal handlers, the progress bar and the interrupted-or-failed
+ * ending, written here once:
+ *   success              -v: "wrote OUTPUT: N bytes in T s", exit 0;
+ *   SIGINT or SIGTERM    "tsbrdf: CMD: interrupted", exit 1 (also when
+ *                        the library failed for another reason after the
+ *                        signal came);
+ *   any other failure    the command's failed(), else "tsbrdf: CMD:
+ *                        OUTPUT: status: detail", exit 1. */
+#ifndef TSB_CLI_DRIVER_H
+#define TSB_CLI_DRIVER_H
+
+#include "args.h"
+
+/* Runs cmd on argv (argv[0] is its name); returns the exit status. */
+int cli_drive(const cli_command *cmd, int argc, char **argv);
+
+/* The model of b's material options on path (cli_material_build), and
+ * with -v what it is (cli_material_detail): CLI_OK or CLI_USAGE. */
+int cli_model(cli_base *b, tsb_path path, tsb_model *model);
+
+/* Installs the signal handlers and begins b->progress: CLI_OK, or
+ * CLI_FAIL after the message. The driver calls it before work(); a
+ * command whose work is many library calls (bench) calls it itself. */
+int cli_work_start(cli_base *b);
+
+#endif

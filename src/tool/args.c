@@ -9,13 +9,13 @@
 
 /* help.c prints -v with the command's own cli_help.verbose instead. */
 const cli_opt cli_report_options[] = {
-    {"-q", "--quiet", CLI_FLAG, NULL, 0, 0, 0, offsetof(cli_base, quiet), 0,
-     NULL, NULL,
-     "print nothing on standard error but errors: no\n"
+    {.name = "-q", .alias = "--quiet", .type = CLI_FLAG,
+     .field = offsetof(cli_base, quiet),
+     .help = "print nothing on standard error but errors: no\n"
      "progress, no details (it wins over -v)"},
-    {"-v", "--verbose", CLI_FLAG, NULL, 0, 0, 0, offsetof(cli_base, verbose),
-     0, NULL, NULL,
-     "print details on standard error, each line\n"
+    {.name = "-v", .alias = "--verbose", .type = CLI_FLAG,
+     .field = offsetof(cli_base, verbose),
+     .help = "print details on standard error, each line\n"
      "'tsbrdf: CMD: ...'"},
     CLI_OPT_END};
 

@@ -42,20 +42,21 @@ struct cli_base {
 
 /* The -o row, with the placeholder and text of the command's file. */
 #define CLI_OPT_OUTPUT(arg_, help_)                                          \
-    {"-o", "--output", CLI_STRING, arg_, 0, 0, 0,                            \
-     offsetof(cli_base, output), 0, NULL, NULL, help_}
+    {.name = "-o", .alias = "--output", .type = CLI_STRING, .arg = arg_,     \
+     .field = offsetof(cli_base, output), .help = help_}
 
 /* The --threads row: 1 to TSB_MAX_THREADS, 0 (not given): the default. */
 #define CLI_OPT_THREADS(help_)                                               \
-    {"--threads", NULL, CLI_INT, "N", 1, TSB_MAX_THREADS, 0,                 \
-     offsetof(cli_base, threads), 0, NULL, NULL, help_}
+    {.name = "--threads", .type = CLI_INT, .arg = "N", .lo = 1,              \
+     .hi = TSB_MAX_THREADS, .field = offsetof(cli_base, threads),            \
+     .help = help_}
 
 /* The row of --progress, for the option table of a command with long
  * work: only those list it and accept it (progress.h). */
 #define CLI_OPT_PROGRESS                                                     \
-    {"--progress", NULL, CLI_FLAG, NULL, 0, 0, 0,                            \
-     offsetof(cli_base, progress_forced), 0, NULL, NULL,                     \
-     "show the progress bar even when standard error is\n"                   \
+    {.name = "--progress", .type = CLI_FLAG,                                 \
+     .field = offsetof(cli_base, progress_forced),                           \
+     .help = "show the progress bar even when standard error is\n"                   \
      "not a terminal, as lines 'tsbrdf: CMD: N% (T s)' at\n"                 \
      "each 10%; as on a terminal, nothing is shown before\n"                 \
      "the work has taken 0.3 s ($TSB_PROGRESS_DELAY\n"                       \

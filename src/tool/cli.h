@@ -49,7 +49,8 @@ typedef struct cli_opt {
     int max;           /* REALS, INTS: the most values                 */
     size_t field;      /* offsetof the destination                     */
     size_t count;      /* offsetof an int that gets the number of values
-                          (1 for a single value); 0: none               */
+                          (1 for a single value); 0: none (offset 0 is
+                          the cli_base's self, never a count)          */
     const char *const *names; /* ENUM: the choices, ended by NULL      */
     /* CALL: takes value (opts is the command's options struct); 0, or
      * -1 after printing what is wrong (the parser adds the hint). */
@@ -59,7 +60,7 @@ typedef struct cli_opt {
 } cli_opt;
 
 /* The row that ends a table. */
-#define CLI_OPT_END {NULL, NULL, CLI_FLAG, NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL}
+#define CLI_OPT_END {.name = NULL}
 
 /* The prose of a command's help, around its option tables. */
 typedef struct cli_help {

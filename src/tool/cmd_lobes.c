@@ -42,15 +42,6 @@ static void init(cli_base *b)
     cli_exr_init((cli_exr_opts *)b, 0, "--psi", fig2, 4);
 }
 
-const cli_command cli_lobes_command = {
-    .name = "lobes",
-    .summary = "write EXR lobe images, one part per incidence angle",
-    .help = &help,
-    .options = {cli_exr_options, lobes_options},
-    .material = 1,
-    .size = sizeof(cli_exr_opts),
-    .init = init,
-    .run = cli_exr_run,
-    .describe = cli_exr_describe,
-    .work = cli_exr_work,
-    .failed = cli_exr_failed};
+const cli_command cli_lobes_command = CLI_EXR_COMMAND(
+    "lobes", "write EXR lobe images, one part per incidence angle", &help,
+    lobes_options, init);

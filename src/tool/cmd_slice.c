@@ -4,6 +4,7 @@
 #include "cli.h"
 
 #include "exr_cmd.h"
+#include "numbers.h"
 
 #include <tsbrdf.h>
 
@@ -88,15 +89,6 @@ static void init(cli_base *b)
     cli_exr_init((cli_exr_opts *)b, 1, "--phi-d", burley, 1);
 }
 
-const cli_command cli_slice_command = {
-    .name = "slice",
-    .summary = "write EXR image slices (theta_h x theta_d) per phi_d",
-    .help = &help,
-    .options = {cli_exr_options, slice_options},
-    .material = 1,
-    .size = sizeof(cli_exr_opts),
-    .init = init,
-    .run = cli_exr_run,
-    .describe = cli_exr_describe,
-    .work = cli_exr_work,
-    .failed = cli_exr_failed};
+const cli_command cli_slice_command = CLI_EXR_COMMAND(
+    "slice", "write EXR image slices (theta_h x theta_d) per phi_d", &help,
+    slice_options, init);

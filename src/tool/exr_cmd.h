@@ -56,13 +56,21 @@ extern const cli_opt cli_exr_options[];
  * range, repeats and part names are the library's to check, so that it
  * says which value is wrong, before any file is made. */
 #define CLI_EXR_ANGLES(name_, help_)                                         \
-    {name_, NULL, CLI_REALS, "LIST", CLI_ANY, 0, TSB_EXR_MAX_PARTS,         \
-     offsetof(cli_exr_opts, angles), offsetof(cli_exr_opts, count), NULL,   \
-     NULL, help_}
+    {.name = name_, .type = CLI_REALS, .arg = "LIST", .lo = CLI_ANY,         \
+     .max = TSB_EXR_MAX_PARTS, .field = offsetof(cli_exr_opts, angles),      \
+     .count = offsetof(cli_exr_opts, count), .help = help_}
 
 /* Defaults: the library's, and the given angles. */
 void cli_exr_init(cli_exr_opts *a, int slice, const char *angle_option,
                   const double *angles, int count);
+
+/* The cli_command of lobes or slice: the EXR options, then its own. */
+#define CLI_EXR_COMMAND(name_, summary_, help_, own_, init_)                 \
+    {.name = name_, .summary = summary_, .help = help_,                      \
+     .options = {cli_exr_options, own_}, .material = 1,                      \
+     .size = sizeof(cli_exr_opts), .init = init_, .run = cli_exr_run,        \
+     .describe = cli_exr_describe, .work = cli_exr_work,                     \
+     .failed = cli_exr_failed}
 
 /* The driver's hooks of both commands (cli_command). */
 int cli_exr_run(cli_base *b);

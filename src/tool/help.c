@@ -41,8 +41,7 @@ void cli_help_print(const cli_command *cmd, FILE *out)
 {
     const cli_help *h = cmd->help;
     static const cli_opt help_option[] = {
-        {"-h", "--help", CLI_FLAG, NULL, 0, 0, 0, 0, 0, NULL, NULL,
-         "print this help and exit"},
+        {.name = "-h", .alias = "--help", .help = "print this help and exit"},
         CLI_OPT_END};
     const cli_opt *own = cmd->options[0];
     int has_values = cmd->material || (own && own->name);

@@ -20,23 +20,23 @@ static int take_effects(void *opts, const char *cmd, const cli_opt *o,
 
 /* A value per channel into m.FIELD, lower bound BOUND, m.has_FIELD set. */
 #define MAT_RGB(name_, arg_, bound_, field_, help_)                          \
-    {name_, NULL, CLI_RGB, arg_, bound_, 0, 0,                               \
-     offsetof(cli_base, mat.field_), offsetof(cli_base, mat.has_##field_),   \
-     NULL, NULL, help_}
+    {.name = name_, .type = CLI_RGB, .arg = arg_, .lo = bound_,              \
+     .field = offsetof(cli_base, mat.field_),                                \
+     .count = offsetof(cli_base, mat.has_##field_), .help = help_}
 /* One of --g, --specular, --ks: the mode is the row's lo. */
 #define MAT_SPEC(name_, arg_, mode_, help_)                                  \
-    {name_, NULL, CLI_CALL, arg_, mode_, 0, 0, 0, 0, NULL, take_specular,    \
-     help_}
+    {.name = name_, .type = CLI_CALL, .arg = arg_, .lo = mode_,              \
+     .set = take_specular, .help = help_}
 
 const cli_opt cli_material_options[] = {
-    {"--material", NULL, CLI_CALL, "NAME", 0, 0, 0, 0, 0, NULL, take_preset,
-     "start from preset NAME (default " TSB_DEFAULT_PRESET
+    {.name = "--material", .type = CLI_CALL, .arg = "NAME", .set = take_preset,
+     .help = "start from preset NAME (default " TSB_DEFAULT_PRESET
      "; see 'tsbrdf\n"
      "materials'); wherever it stands, it is the base the\n"
      "options below change; it may be given only once"},
-    {"--c", NULL, CLI_REAL, "C", CLI_NONNEG, 0, 0,
-     offsetof(cli_base, mat.c), offsetof(cli_base, mat.has_c), NULL, NULL,
-     "facet slope constant of eq. 5, per degree,\n"
+    {.name = "--c", .type = CLI_REAL, .arg = "C", .lo = CLI_NONNEG,
+     .field = offsetof(cli_base, mat.c), .count = offsetof(cli_base, mat.has_c),
+     .help = "facet slope constant of eq. 5, per degree,\n"
      "0 <= C <= " TSB_XSTR(TSB_MAX_C)},
     MAT_RGB("--n", "N[,N,N]", CLI_POSITIVE, n,
             "real part of the index n - ik, per channel R,G,B,\n"
@@ -54,8 +54,8 @@ const cli_opt cli_material_options[] = {
     MAT_SPEC("--ks", "K[,K,K]", TSB_SPEC_KS,
              "normalized specular level: s = k_s / (4 Z(c)),\n"
              "K >= 0; k_s <= 1 with fresnel off keeps the albedo <= 1"),
-    {"--effects", NULL, CLI_CALL, "LIST", 0, 0, 0, 0, 0, NULL, take_effects,
-     "exactly the terms that are on: a comma list of\n"
+    {.name = "--effects", .type = CLI_CALL, .arg = "LIST", .set = take_effects,
+     .help = "exactly the terms that are on: a comma list of\n"
      "fresnel, masking, diffuse, or 'none'"},
     CLI_OPT_END};
 

@@ -42,9 +42,9 @@ typedef struct bench_opts {
 
 /* A list of up to BENCH_LIST_MAX integers in [1, hi] into plan.FIELD. */
 #define BENCH_LIST(name_, hi_, field_, help_)                                \
-    {name_, NULL, CLI_INTS, "LIST", 1, hi_, BENCH_LIST_MAX,                  \
-     offsetof(bench_opts, plan.field_), offsetof(bench_opts, plan.n##field_),\
-     NULL, NULL, help_}
+    {.name = name_, .type = CLI_INTS, .arg = "LIST", .lo = 1, .hi = hi_,     \
+     .max = BENCH_LIST_MAX, .field = offsetof(bench_opts, plan.field_),      \
+     .count = offsetof(bench_opts, plan.n##field_), .help = help_}
 
 static const cli_opt bench_options[] = {
     {.name = "--csv", .type = CLI_FLAG, .field = offsetof(bench_opts, plan.csv),

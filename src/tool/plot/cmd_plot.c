@@ -56,9 +56,9 @@ static const char *const paths[] = {"paper", "vector", NULL};
 
 /* A list of angles; check_angles() checks them once all are read. */
 #define PLOT_ANGLES(name_, field_, help_)                                    \
-    {name_, NULL, CLI_REALS, "LIST", CLI_NONNEG, 0, MAX_CURVES,              \
-     offsetof(plot_job, field_), offsetof(plot_job, n##field_), NULL, NULL,  \
-     help_}
+    {.name = name_, .type = CLI_REALS, .arg = "LIST", .lo = CLI_NONNEG,      \
+     .max = MAX_CURVES, .field = offsetof(plot_job, field_),                 \
+     .count = offsetof(plot_job, n##field_), .help = help_}
 
 static const cli_opt plot_options[] = {
     CLI_OPT_OUTPUT("FILE.svg",

@@ -105,10 +105,6 @@ static int run(cli_base *b)
 
 const cli_command cli_albedo_command = {
     .name = "albedo",
-    .summary = "directional-hemispherical reflectance per psi",
-    .help = &help,
-    .options = {albedo_options},
-    .material = 1,
-    .size = sizeof(albedo_opts),
-    .init = init,
-    .run = run};
+    .summary = "directional-hemispherical reflectance per psi", .help = &help,
+    .options = {albedo_options}, .material = 1, .size = sizeof(albedo_opts),
+    .init = init, .run = run};

@@ -99,12 +99,6 @@ static tsb_status work(cli_base *b, tsb_diag *diag)
 }
 
 const cli_command cli_bake_command = {
-    .name = "bake",
-    .summary = "bake a MERL .binary table",
-    .help = &help,
-    .options = {bake_options},
-    .material = 1,
-    .size = sizeof(bake_opts),
-    .run = run,
-    .describe = describe,
-    .work = work};
+    .name = "bake", .summary = "bake a MERL .binary table", .help = &help,
+    .options = {bake_options}, .material = 1, .size = sizeof(bake_opts),
+    .run = run, .describe = describe, .work = work};

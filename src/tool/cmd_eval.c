@@ -89,11 +89,6 @@ static int run(cli_base *b)
 }
 
 const cli_command cli_eval_command = {
-    .name = "eval",
-    .summary = "print rho (or eq. 23) at paper angles",
-    .help = &help,
-    .options = {eval_options},
-    .material = 1,
-    .words = 3,
-    .size = sizeof(eval_opts),
-    .run = run};
+    .name = "eval", .summary = "print rho (or eq. 23) at paper angles",
+    .help = &help, .options = {eval_options}, .material = 1, .words = 3,
+    .size = sizeof(eval_opts), .run = run};

@@ -178,9 +178,5 @@ static int run(cli_base *b)
 
 /* It has no options of its own. */
 const cli_command cli_info_command = {
-    .name = "info",
-    .summary = "describe a MERL table or an EXR file",
-    .help = &help,
-    .words = 1,
-    .size = sizeof(cli_base),
-    .run = run};
+    .name = "info", .summary = "describe a MERL table or an EXR file",
+    .help = &help, .words = 1, .size = sizeof(cli_base), .run = run};

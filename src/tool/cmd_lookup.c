@@ -88,9 +88,5 @@ static int run(cli_base *b)
 
 /* It has no options of its own. */
 const cli_command cli_lookup_command = {
-    .name = "lookup",
-    .summary = "read values back from a MERL .binary table",
-    .help = &help,
-    .words = 4,
-    .size = sizeof(cli_base),
-    .run = run};
+    .name = "lookup", .summary = "read values back from a MERL .binary table",
+    .help = &help, .words = 4, .size = sizeof(cli_base), .run = run};

@@ -88,8 +88,5 @@ static int run(cli_base *b)
 
 /* It has no options of its own. */
 const cli_command cli_materials_command = {
-    .name = "materials",
-    .summary = "list the preset materials",
-    .help = &help,
-    .size = sizeof(cli_base),
-    .run = run};
+    .name = "materials", .summary = "list the preset materials",
+    .help = &help, .size = sizeof(cli_base), .run = run};

@@ -319,8 +319,5 @@ static int run_bench(cli_base *base)
 const cli_command cli_bench_command = {
     .name = "bench",
     .summary = "what each accuracy setting costs, and how accurate it is",
-    .help = &help,
-    .options = {bench_options},
-    .material = 1,
-    .size = sizeof(bench_opts),
-    .run = run_bench};
+    .help = &help, .options = {bench_options}, .material = 1,
+    .size = sizeof(bench_opts), .run = run_bench};

@@ -408,11 +408,6 @@ static int run(cli_base *b)
 }
 
 const cli_command cli_plot_command = {
-    .name = "plot",
-    .summary = "draw the paper's figures as SVG",
-    .help = &help,
-    .options = {plot_options},
-    .material = 1,
-    .size = sizeof(plot_job),
-    .init = init,
-    .run = run};
+    .name = "plot", .summary = "draw the paper's figures as SVG",
+    .help = &help, .options = {plot_options}, .material = 1,
+    .size = sizeof(plot_job), .init = init, .run = run};

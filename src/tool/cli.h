@@ -38,7 +38,7 @@ typedef enum cli_type {
  * starts with a cli_base, so offsets into the cli_base serve every
  * command) and its --help text. The same table drives the parser and
  * the help, so the help cannot list an option the parser lacks. A table
- * ends with {NULL}. */
+ * ends with CLI_OPT_END. */
 typedef struct cli_opt {
     const char *name;  /* "--threads" or "-o"                          */
     const char *alias; /* another spelling ("--output"), or NULL       */
@@ -76,7 +76,11 @@ typedef struct cli_help {
 /* A command: its option tables and a run function; the driver
  * (driver.h) parses into a zeroed struct of size bytes that begins with
  * a cli_base, calls init (other defaults), run, and work under the
- * signal handlers and the progress bar. */
+ * signal handlers and the progress bar.
+ * A new command is a file with its options struct, its table, its
+ * cli_help and a run function, and a line in main.c's list; a new option
+ * is a row in a table (and its entry in man/tsbrdf.1), with a field for
+ * it in the options struct, or a set() when no type says its check. */
 typedef struct cli_command cli_command;
 struct cli_command {
     const char *name;
@@ -85,7 +89,8 @@ struct cli_command {
     const cli_opt *options[CLI_MAX_TABLES]; /* its own, in help order;
                                                NULL ends the list      */
     int material;               /* 1: takes the MATERIAL OPTIONS       */
-    int words;                  /* the most arguments it takes         */
+    int words;                  /* the most arguments it takes, at most
+                                   CLI_MAX_WORDS (args.h)              */
     size_t size;                /* sizeof its options struct           */
     void (*init)(cli_base *b);  /* defaults other than 0, or NULL      */
     /* After parsing: checks what was given and does the work, or

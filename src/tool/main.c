@@ -35,13 +35,19 @@ static void print_usage(FILE *out)
 
     fputs("usage: tsbrdf COMMAND [OPTIONS] [ARGUMENTS]\n"
           "       tsbrdf help COMMAND | tsbrdf --help | tsbrdf --version\n\n"
-          "Evaluates the Torrance-Sparrow (1967) BRDF and bakes it into "
-          "MERL .binary\n"
-          "tables. Angles are in degrees: PSI is the incidence angle, "
-          "THETA and PHI\n"
-          "the viewing direction (PHI = 0 on the specular side). Any "
-          "finite angle is\n"
-          "accepted; directions below the horizon give 0.\n\n"
+          "Evaluates the Torrance-Sparrow (1967) BRDF and writes it as "
+          "the files\n"
+          "renderers and viewers read: MERL .binary tables (bake), "
+          "OpenEXR lobe\n"
+          "images and image slices (lobes, slice), SVG plots of the "
+          "paper's figures\n"
+          "(plot, and bench's report); or prints values (eval, lookup, "
+          "albedo, info,\n"
+          "materials). Angles are in degrees: PSI is the incidence angle, "
+          "THETA\n"
+          "and PHI the viewing direction (PHI = 0 on the specular side). "
+          "Any finite\n"
+          "angle is accepted; directions below the horizon give 0.\n\n"
           "Commands:\n",
           out);
     for (i = 0; i < COMMAND_COUNT; i++)

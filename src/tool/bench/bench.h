@@ -124,22 +124,4 @@ void bench_put_references(const bench *b);
 int bench_write_plot(bench *b, const char *material);
 int bench_plot_target_ok(const char *cmd, const char *path);
 
-/* The old names, for cmd_bench.c only until it calls the bench_ ones
- * (it is being rewritten in another change; then delete this block).
- * Function-like macros: only calls are renamed, and no symbol with a
- * short name reaches the linker. */
-#define failed(b, what, st, diag) bench_failed(b, what, st, diag)
-#define draw_pairs(count, wi, wo, nvec) bench_draw_pairs(count, wi, wo, nvec)
-#define task_paths(b, p, rho) bench_task_paths(b, p, rho)
-#define task_merl(b, wi, wo) bench_task_merl(b, wi, wo)
-#define task_lobes(b) bench_task_lobes(b)
-#define task_albedo(b) bench_task_albedo(b)
-#define task_effects_merl(b) bench_task_effects_merl(b)
-#define task_effects_lobes(b) bench_task_effects_lobes(b)
-#define put_references(b) bench_put_references(b)
-#define write_plot(b, material) bench_write_plot(b, material)
-#define plot_target_ok(cmd, path) bench_plot_target_ok(cmd, path)
-#define make_dir(b) bench_make_dir(b)
-#define remove_dir(b) bench_remove_dir(b)
-
 #endif

@@ -216,8 +216,8 @@ static int run(bench *b, const char *material)
     int rc = CLI_OK;
 
     if (!wi || !wo ||
-        !(pairs = draw_pairs(p->eval_pairs, wi, wo, p->merl_pairs))) {
-        rc = failed(b, "bench", TSB_ERR_NOMEM, NULL);
+        !(pairs = bench_draw_pairs(p->eval_pairs, wi, wo, p->merl_pairs))) {
+        rc = bench_failed(b, "bench", TSB_ERR_NOMEM, NULL);
         goto done;
     }
     tsb_effects_format(b->model.mat.effects, effects, sizeof effects);
@@ -232,19 +232,19 @@ static int run(bench *b, const char *material)
                "seconds", "bytes", "max_rel_err", "rms_rel_err");
     }
     fflush(stdout);
-    if ((rc = task_paths(b, pairs, 0)) != CLI_OK ||
-        (rc = task_paths(b, pairs, 1)) != CLI_OK ||
-        (rc = task_merl(b, wi, wo)) != CLI_OK ||
-        (rc = task_lobes(b)) != CLI_OK ||
-        (rc = task_albedo(b)) != CLI_OK ||
-        (rc = task_effects_merl(b)) != CLI_OK ||
-        (rc = task_effects_lobes(b)) != CLI_OK)
+    if ((rc = bench_task_paths(b, pairs, 0)) != CLI_OK ||
+        (rc = bench_task_paths(b, pairs, 1)) != CLI_OK ||
+        (rc = bench_task_merl(b, wi, wo)) != CLI_OK ||
+        (rc = bench_task_lobes(b)) != CLI_OK ||
+        (rc = bench_task_albedo(b)) != CLI_OK ||
+        (rc = bench_task_effects_merl(b)) != CLI_OK ||
+        (rc = bench_task_effects_lobes(b)) != CLI_OK)
         goto done;
     cli_progress_end(b->progress, 1); /* before the references, on stdout */
     if (!p->csv)
-        put_references(b);
+        bench_put_references(b);
     if (p->plot)
-        rc = write_plot(b, material);
+        rc = bench_write_plot(b, material);
     if (rc == CLI_OK && (fflush(stdout) != 0 || ferror(stdout))) {
         cli_error(b->cmd, "standard output: %s", strerror(errno));
         rc = CLI_FAIL;
@@ -279,14 +279,14 @@ static int run_bench(cli_base *base)
              base->mat.preset ? base->mat.preset : TSB_DEFAULT_PRESET,
              cli_material_changed(&base->mat) ? " as changed by the options"
                                               : "");
-    if (plan->plot && !plot_target_ok(cmd, plan->plot))
+    if (plan->plot && !bench_plot_target_ok(cmd, plan->plot))
         return CLI_FAIL;
     b->times = malloc(sizeof(double) * (size_t)plan->repeat);
     b->rows = malloc(sizeof *b->rows * BENCH_MAX_ROWS);
     if (!b->times || !b->rows) {
         free(b->times);
         free(b->rows);
-        return failed(b, "bench", TSB_ERR_NOMEM, NULL);
+        return bench_failed(b, "bench", TSB_ERR_NOMEM, NULL);
     }
     b->rows_total = count_rows(plan);
     b->progress = &base->progress;
@@ -295,13 +295,13 @@ static int run_bench(cli_base *base)
         free(b->rows);
         return rc;
     }
-    rc = make_dir(b);
+    rc = bench_make_dir(b);
     if (rc == CLI_OK) {
         describe_plan(b);
         rc = run(b, material);
     }
     cli_progress_end(&base->progress, rc == CLI_OK); /* if run() did not */
-    rc2 = remove_dir(b);
+    rc2 = bench_remove_dir(b);
     if (rc == CLI_OK && rc2 == CLI_OK)
         cli_detail(cmd, "done in %.1f s",
                    cli_progress_elapsed(&base->progress));

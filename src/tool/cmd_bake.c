@@ -11,12 +11,14 @@
 typedef struct bake_opts {
     cli_base base;
     int sample;             /* --sample: an index of samples[] */
+    int horizon;            /* --horizon: an index of horizons[] */
     tsb_bake_options bo;
     tsb_model model;
 } bake_opts;
 
-/* In the order of tsb_sample. */
+/* In the order of tsb_sample and tsb_horizon. */
 static const char *const samples[] = {"centre", "edge", NULL};
+static const char *const horizons[] = {"above", "points", NULL};
 
 static const cli_opt bake_options[] = {
     CLI_OPT_OUTPUT("FILE", "write the table to FILE (required); FILE is\n"
@@ -29,6 +31,12 @@ static const cli_opt bake_options[] = {
      .hi = TSB_MAX_SUPERSAMPLE, .field = offsetof(bake_opts, bo.supersample),
      .help = "average N^3 stratified points per bin, 1 <= N <= 16\n"
              "(default 1: one point)"},
+    {.name = "--horizon", .type = CLI_ENUM, .arg = "above|points",
+     .names = horizons, .field = offsetof(bake_opts, horizon),
+     .help = "what a bin that straddles the horizon holds: the\n"
+             "mean over its part above the horizon (default), or\n"
+             "its sample points with those below counting as 0\n"
+             "(tsbrdf 0.1's rule)"},
     CLI_OPT_THREADS("use N threads, 1 <= N <= 1024 (default: OpenMP's,\n"
                     "OMP_NUM_THREADS or one per core)"),
     CLI_OPT_PROGRESS,
@@ -36,11 +44,14 @@ static const cli_opt bake_options[] = {
 
 static const cli_help help = {
     "[MATERIAL OPTIONS] -o FILE [--sample centre|edge]\n"
-    "                   [--supersample N] [--threads N] [--progress]",
+    "                   [--supersample N] [--horizon above|points]\n"
+    "                   [--threads N] [--progress]",
     "Bakes the material into a MERL .binary table (90 x 90 x 180 bins of\n"
     "theta_h, theta_d, phi_d, planar R, G, B; 34,992,012 bytes) as MERL's\n"
     "reader, pbrt-v2 'measured' and BRDF Explorer read it. Bins below the\n"
-    "horizon hold 0. The table is written to a temporary file beside FILE\n"
+    "horizon hold 0; a bin that straddles it holds the mean over its part\n"
+    "above it (--horizon), so that no pair above the horizon reads 0.\n"
+    "The table is written to a temporary file beside FILE\n"
     "and renamed over FILE at the end: on any failure, or on SIGINT or\n"
     "SIGTERM, no partial FILE and no temporary is left, and a FILE that\n"
     "existed is unchanged (a signal that was ignored when tsbrdf started,\n"
@@ -82,8 +93,9 @@ static void describe(cli_base *b)
                        "not recorded)",
                b->output, TSB_MERL_THETA_H, TSB_MERL_THETA_D, TSB_MERL_PHI_D,
                (long)TSB_MERL_FILE_SIZE);
-    cli_detail(b->cmd, "sample %s, %d point%s per bin", samples[o->sample],
-               n > 1 ? n * n * n : 1, n > 1 ? "s" : "");
+    cli_detail(b->cmd, "sample %s, %d point%s per bin, horizon %s",
+               samples[o->sample], n > 1 ? n * n * n : 1, n > 1 ? "s" : "",
+               horizons[o->horizon]);
     cli_detail_threads(b->cmd, b->threads);
 }
 
@@ -92,6 +104,7 @@ static tsb_status work(cli_base *b, tsb_diag *diag)
     bake_opts *o = (bake_opts *)b;
 
     o->bo.sample = (tsb_sample)o->sample;
+    o->bo.horizon = (tsb_horizon)o->horizon;
     o->bo.threads = b->threads;
     o->bo.progress = cli_progress_report;
     o->bo.progress_user = &b->progress;

@@ -25,6 +25,11 @@ run bake_al.binary bake -o bake_al.binary
 run bake_gold.binary bake --material gold --effects fresnel,masking -o bake_gold.binary
 run bake_mgo_ss2.binary bake --material paper-mgo --supersample 2 --sample centre -o bake_mgo_ss2.binary
 run bake_edge.binary bake --material copper --sample edge --c 0.2 -o bake_edge.binary
+# the rule before issue 13: the same bytes as the build before it
+run points_al.binary bake --horizon points -o points_al.binary
+run points_gold.binary bake --material gold --effects fresnel,masking --horizon points -o points_gold.binary
+run points_mgo_ss2.binary bake --material paper-mgo --supersample 2 --horizon points -o points_mgo_ss2.binary
+run points_edge.binary bake --material copper --sample edge --c 0.2 --horizon points -o points_edge.binary
 run lobes_al.exr lobes --psi 0,30,60,89 --size 64 -o lobes_al.exr
 run lobes_gold.exr lobes --material gold --psi 45 --size 48 --compression zip -o lobes_gold.exr
 run lobes_half.exr lobes --material silver --psi 10,80 --size 32 --half --effects none --ks 0.5 -o lobes_half.exr
@@ -45,6 +50,6 @@ if [ "$mode" = --write ]; then
     exit 0
 fi
 n=$(wc -l <"$sums")
-[ "$n" -ge 17 ] || { echo "same_outputs: $sums has only $n sums"; exit 1; }
+[ "$n" -ge 21 ] || { echo "same_outputs: $sums has only $n sums"; exit 1; }
 sha256sum -c --quiet "$sums" || { echo "same_outputs: outputs differ from $sums"; exit 1; }
 echo "same_outputs: $n outputs byte-identical to $sums"

@@ -181,6 +181,7 @@ typedef struct bake_job {
     const half_sample *half;  /* NH * n, bin-major                        */
     const diff_sample *diff;  /* ND * n                                   */
     const double *phi;        /* NP * n cosines of phi_d                  */
+    const struct straddle_axis *sth, *std; /* straddling bins' sub-samples */
     double *table;            /* the whole table, or NULL to stream...    */
     tsb_safe_file *file;      /* ...each slab into this file as it is done */
     tsb_progress_fn progress;
@@ -297,13 +298,50 @@ static int may_straddle(int k, double p_near, double p_far)
     return 1;
 }
 
-#define STRADDLE_SPLIT 4 /* per axis: 4 theta_h x 4 theta_d x 4 phi_d */
+/* A straddling bin is sampled over its part above the horizon with s
+ * points per axis, s = max(2, N) for --supersample N: as many as the
+ * other bins get, and at least 2 x 2 x 2. */
+#define STRADDLE_MAX TSB_MAX_SUPERSAMPLE
+static int straddle_split(int n) { return n > 2 ? n : 2; }
 
 /* One (theta_h, theta_d) sub-sample of a row of bins, with what every
  * phi_d of it shares: the horizon's p, D, F, the sines and cosines. */
 typedef struct straddle_sample {
     double th, td, p, sh, ch, sd, cd, D, F[TSB_CHANNELS];
 } straddle_sample;
+
+/* The s sub-sample positions of each theta_h bin and each theta_d bin,
+ * with what depends on one axis alone (D on theta_h, F on theta_d), made
+ * once per bake. */
+typedef struct straddle_axis {
+    double deg, s, c, D, F[TSB_CHANNELS];
+} straddle_axis;
+
+static tsb_status straddle_axes(const tsb_model *m, int s, straddle_axis **th,
+                                straddle_axis **td)
+{
+    *th = malloc(sizeof **th * (size_t)(NH * s));
+    *td = malloc(sizeof **td * (size_t)(ND * s));
+    if (!*th || !*td) {
+        free(*th);
+        free(*td);
+        *th = *td = NULL;
+        return TSB_ERR_NOMEM;
+    }
+    for (int i = 0; i < NH * s; ++i) {
+        straddle_axis *x = &(*th)[i];
+        x->deg = theta_h_deg(i / s + (i % s + 0.5) / s);
+        tsb_sincos_deg(x->deg, &x->s, &x->c);
+        x->D = tsb_facet_D(m->mat.c, x->deg); /* alpha = theta_h, eq. (5) */
+    }
+    for (int j = 0; j < ND * s; ++j) {
+        straddle_axis *x = &(*td)[j];
+        x->deg = j / s + (j % s + 0.5) / s;
+        tsb_sincos_deg(x->deg, &x->s, &x->c);
+        tsb_model_fresnel3(m, x->c, x->F);      /* psi' = theta_d, eq. (7) */
+    }
+    return TSB_OK;
+}
 
 /* The sub-sample at index-space position (i + u, j + v) of row (i, j). */
 static void straddle_sample_at(const tsb_model *m, int i, int j, double u,
@@ -318,11 +356,12 @@ static void straddle_sample_at(const tsb_model *m, int i, int j, double u,
     tsb_model_fresnel3(m, x->cd, x->F);     /* psi' = theta_d, eq. (7) */
 }
 
-/* The 4 x 4 sub-samples of the row (i, j), made when its first
+/* The s x s sub-samples of the row (i, j), made when its first
  * straddling bin needs them and shared by the others. */
 typedef struct straddle_row {
     int ready;
-    straddle_sample at[STRADDLE_SPLIT * STRADDLE_SPLIT];
+    int s;                     /* points per axis (straddle_split)     */
+    straddle_sample at[STRADDLE_MAX * STRADDLE_MAX];
 } straddle_row;
 
 /* rho at phi_d (degrees) of a sub-sample: the bake's own factored path (D
@@ -355,12 +394,12 @@ static void straddle_point(const tsb_model *m, const straddle_sample *x,
 }
 
 /* Adds sub-sample x's share of bin k: the phi_d interval of the bin above
- * the horizon, at STRADDLE_SPLIT midpoints, weighted by its length. Sets
+ * the horizon, at s midpoints, weighted by its length. Sets
  * *full to 0 if the interval is not the whole bin. */
 static void straddle_add(const tsb_model *m, const straddle_sample *x, int k,
-                         double sum[TSB_CHANNELS], double *weight, int *full)
+                         int s, double sum[TSB_CHANNELS], double *weight,
+                         int *full)
 {
-    const int s = STRADDLE_SPLIT;
     double lo = k > x->p ? k : x->p;
     double hi = k + 1 < 180.0 - x->p ? k + 1 : 180.0 - x->p;
     if (!(hi > lo)) {
@@ -379,36 +418,51 @@ static void straddle_add(const tsb_model *m, const straddle_sample *x, int k,
 
 /* The mean of rho over the part of bin (i, j, k) above the horizon, in
  * index space like every bin's sampling: theta_h and theta_d at the
- * centres of 4 sub-intervals each, and for each such pair phi_d at 4
- * midpoints of the part of the bin's phi_d interval that lies above the
- * horizon (found exactly, horizon_p). The part above always reaches the
- * bin's corner of smallest theta_h and theta_d (p grows with both); where
- * it is a sliver there that the 4 x 4 grid misses, the same grid is laid
- * over a corner box 4, 16, ... times smaller until it is found (down to
- * 1e-6 of the bin), so that a pair above the horizon does not read 0.
+ * centres of s sub-intervals each (s = straddle_split), and for each such
+ * pair phi_d at s midpoints of the part of the bin's phi_d interval that
+ * lies above the horizon (found exactly, horizon_p). The part above always
+ * reaches the bin's corner of smallest theta_h and theta_d (p grows with
+ * both); where it is a sliver there that the s x s grid misses, the same
+ * grid is laid over a corner box s, s^2, ... times smaller until it is
+ * found (down to 1e-6 of the bin), so that a pair above the horizon does
+ * not read 0.
  * Returns 0 and leaves rho alone when the bin is wholly above or below
  * after all: the usual rule then stands, byte for byte. */
-static int straddle_value(const tsb_model *m, straddle_row *r, int i, int j,
-                          int k, double rho[TSB_CHANNELS])
+static int straddle_value(const tsb_model *m, const straddle_axis *th,
+                          const straddle_axis *td, straddle_row *r, int i,
+                          int j, int k, double rho[TSB_CHANNELS])
 {
-    const int s = STRADDLE_SPLIT;
+    const int s = r->s;
     double sum[TSB_CHANNELS] = { 0.0, 0.0, 0.0 }, weight = 0.0;
     int full = 1;
     if (!r->ready) {
-        for (int a = 0; a < s; ++a)
-            for (int b = 0; b < s; ++b)
-                straddle_sample_at(m, i, j, (a + 0.5) / s, (b + 0.5) / s,
-                                   &r->at[a * s + b]);
+        for (int a = 0; a < s; ++a) {
+            const straddle_axis *h = &th[i * s + a];
+            for (int b = 0; b < s; ++b) {
+                const straddle_axis *d = &td[j * s + b];
+                straddle_sample *x = &r->at[a * s + b];
+                double c = (h->c * d->c) / (h->s * d->s); /* as horizon_p */
+                x->th = h->deg;
+                x->sh = h->s;
+                x->ch = h->c;
+                x->D = h->D;
+                x->td = d->deg;
+                x->sd = d->s;
+                x->cd = d->c;
+                memcpy(x->F, d->F, sizeof x->F);
+                x->p = c >= 1.0 ? 0.0 : acos(c) / TSB_DEG;
+            }
+        }
         r->ready = 1;
     }
-    for (int n = 0; n < s * s; ++n) straddle_add(m, &r->at[n], k, sum, &weight, &full);
+    for (int n = 0; n < s * s; ++n) straddle_add(m, &r->at[n], k, s, sum, &weight, &full);
     for (double box = 1.0 / s; !(weight > 0.0) && box > 1e-6; box /= s) {
         full = 0;
         for (int a = 0; a < s; ++a) {
             for (int b = 0; b < s; ++b) {
                 straddle_sample x;
                 straddle_sample_at(m, i, j, box * (a + 0.5) / s, box * (b + 0.5) / s, &x);
-                straddle_add(m, &x, k, sum, &weight, &full);
+                straddle_add(m, &x, k, s, sum, &weight, &full);
             }
         }
     }
@@ -466,12 +520,14 @@ static void bake_slab(bake_job *job, int i, double *out, size_t stride)
         if (job->horizon == TSB_HORIZON_ABOVE) {
             straddle_row sr;
             sr.ready = 0;
+            sr.s = straddle_split(n);
             double p_near = horizon_p(theta_h_deg(i), j);
             double p_far = horizon_p(theta_h_deg(i + 1), j + 1);
             for (int k = 0; k < NP; ++k) {
                 double rho[TSB_CHANNELS];
                 if (!may_straddle(k, p_near, p_far) ||
-                    !straddle_value(job->model, &sr, i, j, k, rho))
+                    !straddle_value(job->model, job->sth, job->std, &sr, i, j,
+                                    k, rho))
                     continue;
                 for (int ch = 0; ch < TSB_CHANNELS; ++ch)
                     acc[ch * NP + k] = n == 1 ? rho[ch] : rho[ch] * points;
@@ -584,6 +640,16 @@ static tsb_status run_bake(bake_job *job, const tsb_bake_options *opt)
     job->half = half;
     job->diff = diff;
     job->phi = phi;
+    straddle_axis *sth = NULL, *std = NULL;
+    if (job->horizon == TSB_HORIZON_ABOVE &&
+        (st = straddle_axes(job->model, straddle_split(job->n), &sth, &std)) != TSB_OK) {
+        free(half);
+        free(diff);
+        free(phi);
+        return st;
+    }
+    job->sth = sth;
+    job->std = std;
 #ifdef _OPENMP
     /* More threads than slabs would only idle (and, streaming, each holds
      * a slab buffer). */
@@ -616,6 +682,8 @@ static tsb_status run_bake(bake_job *job, const tsb_bake_options *opt)
     free(half);
     free(diff);
     free(phi);
+    free(sth);
+    free(std);
     if (job->error != TSB_OK) return job->error;
     return job->cancel ? TSB_ERR_CANCELLED : TSB_OK;
 }

@@ -109,7 +109,7 @@ paper_pair *bench_draw_pairs(long count, tsb_vec3 *wi, tsb_vec3 *wo,
                              long nvec);
 int bench_task_paths(bench *b, const paper_pair *p, int rho);
 int bench_time_bake(bench *b, const tsb_model *m, int threads, int n,
-                    double *table, double *seconds);
+                    tsb_horizon horizon, double *table, double *seconds);
 int bench_task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo);
 int bench_lobe_image(const tsb_model *m, double psi, int size,
                      double (*store)(double), double *img);

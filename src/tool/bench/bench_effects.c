@@ -89,8 +89,8 @@ int bench_task_effects_merl(bench *b)
         err_acc e;
         size_t i;
         if ((rc = effects_model(b, which, &m)) != CLI_OK ||
-            (rc = bench_time_bake(b, &m, 0, 1, which ? one : all,
-                                  &sec)) != CLI_OK)
+            (rc = bench_time_bake(b, &m, 0, 1, TSB_HORIZON_ABOVE,
+                                  which ? one : all, &sec)) != CLI_OK)
             goto done;
         memset(&e, 0, sizeof e);
         for (i = 0; which && i < (size_t)TSB_MERL_VALUES; i++)

@@ -23,9 +23,9 @@
 static const double merl_scale[TSB_CHANNELS] = {
     TSB_MERL_SCALE_R, TSB_MERL_SCALE_G, TSB_MERL_SCALE_B};
 
-/* Median seconds of --repeat bakes into table. */
+/* Median seconds of --repeat bakes into table, with the horizon rule. */
 int bench_time_bake(bench *b, const tsb_model *m, int threads, int n,
-                    double *table, double *seconds)
+                    tsb_horizon horizon, double *table, double *seconds)
 {
     tsb_bake_options bo;
     int r;
@@ -33,6 +33,7 @@ int bench_time_bake(bench *b, const tsb_model *m, int threads, int n,
     memset(&bo, 0, sizeof bo);
     bo.threads = threads;
     bo.supersample = n;
+    bo.horizon = horizon;
     bo.progress = cli_progress_report;
     bo.progress_user = b->progress;
     for (r = 0; r < b->plan->repeat; r++) {
@@ -65,8 +66,9 @@ static int write_table(bench *b, const double *table, double *seconds,
 }
 
 /* The bins of merl-binmean and their means over 16^3 stratified points
- * (tsb_merl_sample_dirs at the sub-bin centres; rho 0 below the horizon,
- * as the bake counts it). */
+ * (tsb_merl_sample_dirs at the sub-bin centres): the mean over the points
+ * above the horizon, as the bake's default rule (TSB_HORIZON_ABOVE)
+ * defines a bin's value. */
 
 static int bin_means(bench *b, merl_bin *bins)
 {
@@ -79,6 +81,7 @@ static int bin_means(bench *b, merl_bin *bins)
     for (q = 0; q < b->plan->merl_bins; q++) {
         merl_bin *bin = &bins[q];
         double acc[TSB_CHANNELS] = {0.0, 0.0, 0.0};
+        long above = 0;
         int i = (int)(bench_rng_u64(&r) % TSB_MERL_THETA_H);
         int j = (int)(bench_rng_u64(&r) % TSB_MERL_THETA_D);
         int k = (int)(bench_rng_u64(&r) % TSB_MERL_PHI_D);
@@ -98,11 +101,12 @@ static int bin_means(bench *b, merl_bin *bins)
                         !(wi.z > 0.0) || !(wo.z >= 0.0) ||
                         tsb_eval(&b->model, wi, wo, rho) != TSB_OK)
                         continue;
+                    above++;
                     for (c = 0; c < TSB_CHANNELS; c++)
                         acc[c] += rho[c];
                 }
         for (c = 0; c < TSB_CHANNELS; c++)
-            bin->mean[c] = acc[c] / ((double)n * n * n);
+            bin->mean[c] = above > 0 ? acc[c] / (double)above : 0.0;
         if (bin->mean[0] > 0 || bin->mean[1] > 0 || bin->mean[2] > 0)
             b->bins_used++;
     }
@@ -147,12 +151,13 @@ static void binmean_errors(const bench *b, const double *table,
                           bins[q].mean[c]);
 }
 
-static void setting_ss(char *buf, size_t len, int n)
+static void setting_ss(char *buf, size_t len, int n, tsb_horizon horizon)
 {
+    const char *rule = horizon == TSB_HORIZON_POINTS ? " points" : "";
     if (n <= 1)
-        snprintf(buf, len, "centre");
+        snprintf(buf, len, "centre%s", rule);
     else
-        snprintf(buf, len, "ss%d", n);
+        snprintf(buf, len, "ss%d%s", n, rule);
 }
 
 /* merl-lookup, merl-binmean, merl-write, merl-threads. */
@@ -161,7 +166,7 @@ int bench_task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
     const bench_plan *p = b->plan;
     double *table = malloc(sizeof(double) * TSB_MERL_VALUES);
     merl_bin *bins = malloc(sizeof *bins * (size_t)p->merl_bins);
-    bench_row look[BENCH_LIST_MAX], mean[BENCH_LIST_MAX];
+    bench_row look[BENCH_LIST_MAX], mean[BENCH_LIST_MAX], old[BENCH_LIST_MAX];
     long long bytes = -1;
     int s, t, rc = CLI_OK;
 
@@ -186,12 +191,18 @@ int bench_task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
     if ((rc = bin_means(b, bins)) != CLI_OK)
         goto done;
     for (s = 0; s < p->nsupersample; s++) {
-        err_acc el, eb;
-        double sec, wsec;
+        err_acc el, eb, eo;
+        double sec, wsec, osec;
         memset(&el, 0, sizeof el);
         memset(&eb, 0, sizeof eb);
+        memset(&eo, 0, sizeof eo);
+        /* first the rule before (points), beside it the default's */
         if ((rc = bench_time_bake(b, &b->model, 0, p->supersample[s],
-                                  table, &sec)) != CLI_OK ||
+                                  TSB_HORIZON_POINTS, table, &osec)) != CLI_OK)
+            goto done;
+        lookup_errors(b, table, wi, wo, &eo);
+        if ((rc = bench_time_bake(b, &b->model, 0, p->supersample[s],
+                                  TSB_HORIZON_ABOVE, table, &sec)) != CLI_OK ||
             (rc = write_table(b, table, &wsec, &bytes)) != CLI_OK)
             goto done;
         remove(b->merl_path);
@@ -203,19 +214,27 @@ int bench_task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
         binmean_errors(b, table, bins, &eb);
         memset(&look[s], 0, sizeof look[s]);
         look[s].task = "merl-lookup";
-        setting_ss(look[s].setting, sizeof look[s].setting, p->supersample[s]);
+        setting_ss(look[s].setting, sizeof look[s].setting, p->supersample[s],
+                   TSB_HORIZON_ABOVE);
         look[s].seconds = sec;
         look[s].bytes = bytes;
         look[s].max_err = look[s].rms_err = NAN;
         mean[s] = look[s];
         mean[s].task = "merl-binmean";
+        old[s] = look[s];
+        old[s].seconds = osec;
+        setting_ss(old[s].setting, sizeof old[s].setting, p->supersample[s],
+                   TSB_HORIZON_POINTS);
         bench_set_errors(&look[s], &el);
         bench_set_errors(&mean[s], &eb);
-        bench_advance(b, 2); /* its merl-lookup and merl-binmean rows */
+        bench_set_errors(&old[s], &eo);
+        bench_advance(b, 3); /* its merl-lookup rows and its merl-binmean */
     }
     for (s = 0; s < p->nsupersample; s++)
-        if (b->nrows < BENCH_MAX_ROWS)
+        if (b->nrows + 1 < BENCH_MAX_ROWS) {
             b->rows[b->nrows++] = look[s];
+            b->rows[b->nrows++] = old[s];
+        }
     for (s = 0; s < p->nsupersample; s++)
         if (b->nrows < BENCH_MAX_ROWS)
             b->rows[b->nrows++] = mean[s];
@@ -239,12 +258,13 @@ int bench_task_merl(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
             double sec;
             size_t w;
             if ((rc = bench_time_bake(b, &b->model, p->threads[t],
-                                      p->supersample[s], table,
-                                      &sec)) != CLI_OK)
+                                      p->supersample[s], TSB_HORIZON_ABOVE,
+                                      table, &sec)) != CLI_OK)
                 goto done;
             w = (size_t)snprintf(setting, sizeof setting, "t%d ",
                                  p->threads[t]);
-            setting_ss(setting + w, sizeof setting - w, p->supersample[s]);
+            setting_ss(setting + w, sizeof setting - w, p->supersample[s],
+                       TSB_HORIZON_ABOVE);
             bench_put_row(b, "merl-threads", setting, sec, -1, NULL);
         }
     }

@@ -90,16 +90,18 @@ void bench_put_references(const bench *b)
              "(stat). Reference: the analytic BRDF tsb_eval(w_i, w_o) at the "
              "first %ld pairs, against what MERL's nearest-bin reader returns "
              "(tsb_merl_lookup, std coordinates theta = acos(z), phi = "
-             "atan2(y, x), radians). A max of 1 is a reader getting 0 where "
-             "the BRDF is not: a pair just above the horizon in a bin whose "
-             "sample points all lie below it.",
+             "atan2(y, x), radians). Rows 'points' bake with --horizon points, "
+             "the rule before: there a max of 1 is a reader getting 0 where "
+             "the BRDF is not, a pair just above the horizon in a bin whose "
+             "sample points all lie below it; the default fills such bins "
+             "with the mean over their part above the horizon.",
              p->merl_pairs);
     put_wrapped("merl-lookup", t);
     snprintf(t, sizeof t,
              "the same bakes; reference: the bin mean, 16^3 stratified "
              "(tsb_merl_sample_dirs with n = 16 at every sub-bin centre: "
-             "4096 tsb_eval per bin, 0 below the horizon as the bake counts "
-             "it), vs stored value times scale, at %d bins drawn uniformly "
+             "4096 tsb_eval per bin, the mean over those above the horizon "
+             "as the default bake defines a bin), vs stored value times scale, at %d bins drawn uniformly "
              "from all %d (splitmix64 seed %u); %d of them have a mean > 0.",
              p->merl_bins, TSB_MERL_CELLS, BENCH_SEED + 1u, b->bins_used);
     put_wrapped("merl-binmean", t);

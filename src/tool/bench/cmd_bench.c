@@ -104,7 +104,8 @@ static const cli_help help = {
     "                each --supersample N (N^3 points per bin), default\n"
     "                threads: seconds; bytes of the file; error of the value\n"
     "                MERL's nearest-bin reader returns vs the analytic BRDF\n"
-    "                at the first 10^5 of those pairs\n"
+    "                at the first 10^5 of those pairs; beside each, the\n"
+    "                same with --horizon points (the rule before)\n"
     "  merl-binmean  the same bakes: the stored value vs the bin mean from\n"
     "                16^3 stratified points, at 2000 random bins\n"
     "  merl-write    tsb_merl_write of one table (not in the bake times)\n"
@@ -176,7 +177,7 @@ static int count_rows(const bench_plan *p)
 {
     int n = 2 + 2, k;                    /* G, rho: paper and vector     */
 
-    n += 2 * p->nsupersample + 1;        /* merl-lookup, -binmean, -write */
+    n += 3 * p->nsupersample + 1;        /* merl-lookup x 2, -binmean, -write */
     n += p->nthreads * p->nsupersample;  /* merl-threads                 */
     n += p->nlobe_sizes + 2 + 3;         /* lobes-size, -pixel, -compr.  */
     for (k = 16; k <= p->albedo_max; k *= 2)

@@ -105,7 +105,21 @@ static void slice_pixel(const tsb_model *m, const tsb_image *im, double th,
     double sh, ch, ci, co;
     px[0] = px[1] = px[2] = px[3] = 0.0;
     tsb_sincos_deg(th, &sh, &ch);
-    tsb_merl_cosines(ch, sh, cd, sd, im->cos_a, &ci, &co);
+    if (im->angle_deg == 0.0 || im->angle_deg == 180.0) {
+        /* In the plane of the half vector the cosines are those of the
+         * sum and the difference of the angles: cos psi = cos(theta_h +
+         * theta_d) at phi_d = 0 (cos th at 180), exactly 0 where the sum
+         * is 90 (formats/exr-lobes.md: validity from the angles, the sum
+         * in double precision), and without the cancellation of cos cos -
+         * sin sin near the edge. */
+        double s_sum, c_sum, s_dif, c_dif;
+        tsb_sincos_deg(th + td, &s_sum, &c_sum);
+        tsb_sincos_deg(th - td, &s_dif, &c_dif);
+        ci = im->angle_deg == 0.0 ? c_sum : c_dif;
+        co = im->angle_deg == 0.0 ? c_dif : c_sum;
+    } else {
+        tsb_merl_cosines(ch, sh, cd, sd, im->cos_a, &ci, &co);
+    }
     if (!(ci > 0.0) || !(co >= 0.0)) return; /* a direction below */
     tsb_pair p;
     p.cos_i = ci;

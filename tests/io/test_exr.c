@@ -180,6 +180,51 @@ static void test_lobe_pixel_on_the_horizon(void **state)
     assert_true(px[3] == 0.0 && px[0] == 0.0 && px[1] == 0.0 && px[2] == 0.0);
 }
 
+/* At phi_d = 0 and 180 the slice's edge theta_h + theta_d = 90 is exactly
+ * the horizon: A is decided from the angles as formats/exr-lobes.md
+ * states (the sum in double precision: valid iff theta_h + theta_d < 90
+ * at phi_d = 0, <= 90 at 180), not from cosines that rounding leaves a
+ * few ulp off zero. Sizes whose pixel centres land on the edge exactly. */
+static void test_slice_edges_from_angles(void **state)
+{
+    (void)state;
+    static const int sizes[][2] = { { 90, 90 }, { 180, 90 }, { 4, 4 }, { 90, 45 },
+                                    { 256, 256 } };
+    unsigned effects[] = { TSB_EFFECTS_ALL, TSB_EFFECT_FRESNEL | TSB_EFFECT_DIFFUSE };
+    int on_edge = 0, checked = 0;
+    for (size_t e = 0; e < 2; ++e) {
+        tsb_model m;
+        make_model(&m, effects[e], TSB_PATH_VECTOR);
+        for (int phi = 0; phi <= 180; phi += 180) {
+            for (size_t s = 0; s < sizeof sizes / sizeof *sizes; ++s) {
+                int w = sizes[s][0], h = sizes[s][1];
+                for (int y = 0; y < h; ++y) {
+                    for (int x = 0; x < w; ++x) {
+                        double th = (x + 0.5) / w * 90.0, td = (y + 0.5) / h * 90.0;
+                        double sum = th + td, px[4];
+                        int want = phi == 0 ? sum < 90.0 : sum <= 90.0;
+                        /* masking off: no finite value exactly on the edge */
+                        if (sum == 90.0 && !(effects[e] & TSB_EFFECT_MASKING)) want = 0;
+                        on_edge += sum == 90.0;
+                        assert_int_equal(tsb_slice_pixel(&m, phi, w, h, 0, x, y, px),
+                                         TSB_OK);
+                        if ((px[3] == 1.0) != want) {
+                            print_error("phi_d %d, %dx%d pixel (%d, %d): th %.17g td %.17g "
+                                        "A %g, want %d (R %g)\n", phi, w, h, x, y, th,
+                                        td, px[3], want, px[0]);
+                            fail();
+                        }
+                        assert_true(isfinite(px[0]) && px[0] >= 0.0);
+                        ++checked;
+                    }
+                }
+            }
+        }
+    }
+    assert_true(on_edge > 100);
+    assert_true(checked > 100000);
+}
+
 static void test_slice_pixels_match_vector_api(void **state)
 {
     (void)state;
@@ -910,6 +955,7 @@ int main(void)
         cmocka_unit_test(test_lobe_pixels_match_vector_api),
         cmocka_unit_test(test_lobe_pixel_on_the_horizon),
         cmocka_unit_test(test_slice_pixels_match_vector_api),
+        cmocka_unit_test(test_slice_edges_from_angles),
         cmocka_unit_test(test_slice_phi_d_90_all_valid),
         cmocka_unit_test(test_paper_path_pixels),
         cmocka_unit_test(test_pixel_bad_input),

@@ -432,6 +432,49 @@ static void test_cpp_readers_accept(void **state)
     }
 }
 
+/* The layout as formats/exr-lobes.md states it: one part is a single-part
+ * file (no multi-part flag, no chunkCount: OpenEXR writes none there and
+ * readers derive it), two or more a multi-part file whose every part
+ * carries chunkCount. Checked on the bytes of the header. */
+static void test_single_and_multi_part(void **state)
+{
+    fixture *f = *state;
+    static const char *const runs[][6] = {
+        { "lobes", "--psi", "30", NULL }, { "slice", "--phi-d", "90", NULL },
+        { "lobes", "--psi", "30,40", NULL }, { "slice", "--phi-d", "0,180", NULL } };
+    for (size_t i = 0; i < 4; ++i) {
+        const char *argv[12];
+        int n = 0;
+        for (int k = 0; k < 6 && runs[i][k]; ++k) argv[n++] = runs[i][k];
+        argv[n++] = "--size";
+        argv[n++] = "8";
+        argv[n++] = "-o";
+        argv[n++] = f->out;
+        argv[n] = NULL;
+        run_result r;
+        run_v(&r, NULL, argv);
+        assert_ok(&r);
+        run_free(&r);
+        size_t len;
+        char *data = read_whole(f->out, &len);
+        assert_true(len > 8);
+        unsigned version = (unsigned char)data[4] | (unsigned char)data[5] << 8 |
+                           (unsigned char)data[6] << 16 | (unsigned)(unsigned char)data[7] << 24;
+        int multi = (version & 0x1000u) != 0, counts = 0;
+        for (size_t b = 0; b + 11 <= len; ++b)
+            counts += memcmp(data + b, "chunkCount", 11) == 0;
+        free(data);
+        assert_int_equal(version & 0xffu, 2);
+        if (i < 2) {
+            assert_false(multi);
+            assert_int_equal(counts, 0);
+        } else {
+            assert_true(multi);
+            assert_int_equal(counts, 2);
+        }
+    }
+}
+
 static void test_help(void **state)
 {
     static const char *const lobes[] = { "-o", "--psi", "--size", "--half", "--compression",
@@ -475,6 +518,7 @@ int main(void)
         T(test_sigint_keeps_old_file),
         T(test_sigterm_new_file),
         T(test_cpp_readers_accept),
+        T(test_single_and_multi_part),
         T(test_help),
     };
     signal(SIGPIPE, SIG_IGN);

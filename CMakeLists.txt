@@ -84,6 +84,7 @@ set(TSB_IO_SOURCES
   src/io/input.c
   src/io/numbers.c
   src/io/merl.c
+  src/io/rgl_bsdf.c
   src/io/exr_pixels.c
   src/io/exr_lobes.c
 )

@@ -466,6 +466,41 @@ TSB_API void tsb_merl_lookup(const double *table, double theta_in, double phi_in
                      double theta_out, double phi_out, double rgb[3]);
 
 /* ------------------------------------------------------------------ */
+/* RGL .bsdf files (formats/rgl-bsdf.md): Mitsuba 3 and pbrt-v4        */
+/* `measured`.                                                          */
+/* ------------------------------------------------------------------ */
+#define TSB_RGL_DEFAULT_THETA 64   /* theta_i nodes                       */
+#define TSB_RGL_DEFAULT_GRID 160   /* N: the N x N half-vector grid       */
+#define TSB_RGL_MAX_THETA 256
+#define TSB_RGL_MAX_GRID 1024
+
+/* Options of an RGL bake. All zero means the defaults. */
+typedef struct tsb_rgl_options {
+    int theta_count;         /* T theta_i nodes; 0: 64; else 2 to 256      */
+    int grid;                /* N; 0: 160; else 2 to 1024                  */
+    int threads;             /* 0: OpenMP's default; else at most 1024     */
+    tsb_progress_fn progress;/* may be NULL                                */
+    void *progress_user;
+} tsb_rgl_options;
+
+/* Bakes the model into an RGL .bsdf file (the "tensor_file" container of
+ * Dupuy and Jakob's RGL material database, RGB, isotropic) that Mitsuba 3's
+ * and pbrt-v4's `measured` material load. The table is written with the
+ * identity warp: rgb holds f cos(theta) of the light direction times
+ * 4 sigma / ndf at the nodes of the reader's half-vector grid, for T
+ * theta_i nodes (0 to 89.9 deg, denser toward grazing), 0 below the
+ * horizon; luminance is the sampling density. About 16 (T N^2 + 4096)
+ * bytes (26 MB by default). Parallel over theta_i with OpenMP, the file
+ * the same byte for byte for any thread count; written to a temporary
+ * beside path and renamed at the end: on failure or cancel nothing is left
+ * and an existing file is unchanged. TSB_ERR_RANGE for an option out of
+ * range or a model tsb_model_init() did not make; TSB_ERR_IO,
+ * TSB_ERR_NOMEM, TSB_ERR_CANCELLED, each with its detail in diag. */
+TSB_API tsb_status tsb_rgl_bake_file(const tsb_model *model,
+                             const tsb_rgl_options *opt, const char *path,
+                             tsb_diag *diag);
+
+/* ------------------------------------------------------------------ */
 /* EXR lobe images and image slices (formats/exr-lobes.md).            */
 /* ------------------------------------------------------------------ */
 

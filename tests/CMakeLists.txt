@@ -106,3 +106,23 @@ add_test(NAME api_exports COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/api_exports.sh
 add_test(NAME same_outputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tool/same_outputs.sh
   $<TARGET_FILE:tsbrdf_cli> ${CMAKE_CURRENT_SOURCE_DIR}/tool/same_outputs.sums)
 set_tests_properties(same_outputs PROPERTIES TIMEOUT 300)
+
+# RGL .bsdf files in Mitsuba 3 (tests/io/rgl_mitsuba.py): rgl_bake writes
+# the files and the analytic values; the script installs mitsuba into a
+# venv under the build tree (kept for the next run) and reports SKIPPED
+# (77) where it cannot.
+add_executable(rgl_bake io/rgl_bake.c)
+target_compile_options(rgl_bake PRIVATE ${TSB_WARNINGS})
+target_compile_definitions(rgl_bake PRIVATE _POSIX_C_SOURCE=200809L)
+target_link_libraries(rgl_bake PRIVATE tsbrdf_internal m)
+if(OpenMP_C_FOUND)
+  target_link_libraries(rgl_bake PRIVATE OpenMP::OpenMP_C)
+endif()
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME rgl_mitsuba
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/io/rgl_mitsuba.py
+      $<TARGET_FILE:rgl_bake> ${PROJECT_BINARY_DIR})
+  set_tests_properties(rgl_mitsuba PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+    ENVIRONMENT "${TSB_TEST_ENV}")
+endif()

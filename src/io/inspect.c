@@ -552,6 +552,425 @@ static tsb_status merl_info(const char *path, tsb_info *info, tsb_diag *diag)
 }
 
 /* ------------------------------------------------------------------ */
+/* RGL .bsdf (tensor_file, formats/rgl-bsdf.md).                       */
+/* ------------------------------------------------------------------ */
+
+#define RGL_MAX_FIELDS 1024
+#define RGL_MAX_NDIM 8
+#define RGL_CHUNK ((size_t)1 << 20)
+
+static const unsigned char rgl_magic[12] = "tensor_file"; /* with its NUL */
+
+typedef struct rgl_info_field {
+    char name[64];            /* escaped                                    */
+    char raw[256];            /* as in the file (cut at 255 bytes)          */
+    int dtype, ndim;
+    uint64_t shape[RGL_MAX_NDIM];
+    uint64_t offset, count, bytes;
+} rgl_info_field;
+
+/* The dtypes of Mitsuba's Struct::Type (tensor_io.py's dtype_map). */
+static int rgl_dtype_size(int dtype)
+{
+    static const int size[12] = {0, 1, 1, 2, 2, 4, 4, 8, 8, 2, 4, 8};
+    return dtype >= 1 && dtype <= 11 ? size[dtype] : 0;
+}
+
+static const char *rgl_dtype_name(int dtype)
+{
+    static const char *const name[12] = {
+        "?", "uint8", "int8", "uint16", "int16", "uint32", "int32",
+        "uint64", "int64", "float16", "float32", "float64"};
+    return dtype >= 1 && dtype <= 11 ? name[dtype] : "?";
+}
+
+static uint64_t rgl_le(const unsigned char *p, int n)
+{
+    uint64_t v = 0;
+    for (int b = n - 1; b >= 0; --b) v = v << 8 | p[b];
+    return v;
+}
+
+/* Reads n bytes at off; TSB_ERR_FORMAT (with what) if the file ends
+ * first, TSB_ERR_IO on a read error. */
+static tsb_status rgl_pread(int fd, const char *path, long long size,
+                            uint64_t off, void *buf, size_t n,
+                            const char *what, tsb_diag *diag)
+{
+    char text[128];
+    if (off > (uint64_t)size || n > (uint64_t)size - off) {
+        tsb_diag_set(diag, "'%s': truncated RGL .bsdf file: %s ends at byte "
+                     "%llu, the file has %lld", path, what,
+                     (unsigned long long)(off + n), size);
+        return TSB_ERR_FORMAT;
+    }
+    size_t got = 0;
+    while (got < n) {
+        ssize_t r = pread(fd, (unsigned char *)buf + got, n - got,
+                          (off_t)(off + got));
+        if (r < 0 && errno == EINTR) continue;
+        if (r < 0) {
+            tsb_diag_set(diag, "cannot read '%s': %s", path,
+                         tsb_errno_text(errno, text, sizeof text));
+            return TSB_ERR_IO;
+        }
+        if (r == 0) {
+            tsb_diag_set(diag, "'%s': truncated RGL .bsdf file (it shrank "
+                         "while being read)", path);
+            return TSB_ERR_FORMAT;
+        }
+        got += (size_t)r;
+    }
+    return TSB_OK;
+}
+
+static const rgl_info_field *rgl_find(const rgl_info_field *f, int n,
+                                      const char *name)
+{
+    for (int i = 0; i < n; ++i)
+        if (strcmp(f[i].raw, name) == 0) return &f[i];
+    return NULL;
+}
+
+static void rgl_shape_text(const rgl_info_field *f, char *buf, size_t cap)
+{
+    text_buf t;
+    tb_init(&t, buf, cap);
+    tb_puts(&t, rgl_dtype_name(f->dtype));
+    tb_putc(&t, '[');
+    for (int d = 0; d < f->ndim; ++d) {
+        if (d) tb_puts(&t, ", ");
+        tb_int(&t, (long long)f->shape[d]);
+    }
+    tb_putc(&t, ']');
+    tb_finish(&t);
+}
+
+/* What Mitsuba 3's `measured` requires of the nine fields (measured.cpp),
+ * with the checks it leaves out: every 2-D table at least 2 x 2. */
+static tsb_status rgl_check_fields(const rgl_info_field *f, int n,
+                                   const char *path, tsb_diag *diag)
+{
+    static const char *const need[] = {"description", "jacobian", "phi_i",
+                                       "theta_i", "ndf", "sigma", "vndf",
+                                       "luminance"};
+    const rgl_info_field *by[8];
+    for (int i = 0; i < 8; ++i) {
+        by[i] = rgl_find(f, n, need[i]);
+        if (!by[i]) {
+            tsb_diag_set(diag, "'%s': RGL .bsdf file without the field "
+                         "\"%s\"", path, need[i]);
+            return TSB_ERR_FORMAT;
+        }
+    }
+    const rgl_info_field *wl = rgl_find(f, n, "wavelengths");
+    const char *sname = wl ? "spectra" : "rgb";
+    const rgl_info_field *sp = rgl_find(f, n, sname);
+    if (!sp) {
+        tsb_diag_set(diag, "'%s': RGL .bsdf file without the field \"%s\"%s",
+                     path, sname, wl ? " (it has wavelengths)" : "");
+        return TSB_ERR_FORMAT;
+    }
+    const rgl_info_field *desc = by[0], *jac = by[1], *phi = by[2],
+                         *th = by[3], *ndf = by[4], *sig = by[5],
+                         *vndf = by[6], *lum = by[7];
+    const char *bad = NULL, *want = NULL;
+#define RGL_WANT(cond, field, text)                                       \
+    if (!bad && !(cond)) {                                               \
+        bad = (field)->raw;                                              \
+        want = (text);                                                   \
+    }
+    RGL_WANT(desc->dtype == 1 && desc->ndim == 1, desc, "uint8, 1-D");
+    RGL_WANT(jac->dtype == 1 && jac->ndim == 1 && jac->shape[0] == 1, jac,
+             "uint8[1]");
+    RGL_WANT(phi->dtype == 10 && phi->ndim == 1 && phi->shape[0] >= 1, phi,
+             "float32, 1-D, at least 1 entry");
+    RGL_WANT(th->dtype == 10 && th->ndim == 1 && th->shape[0] >= 1, th,
+             "float32, 1-D, at least 1 entry");
+    RGL_WANT(ndf->dtype == 10 && ndf->ndim == 2 && ndf->shape[0] >= 2 &&
+                 ndf->shape[1] >= 2, ndf, "float32, 2-D, at least 2 x 2");
+    RGL_WANT(sig->dtype == 10 && sig->ndim == 2 && sig->shape[0] >= 2 &&
+                 sig->shape[1] >= 2, sig, "float32, 2-D, at least 2 x 2");
+    RGL_WANT(vndf->dtype == 10 && vndf->ndim == 4 &&
+                 vndf->shape[0] == phi->shape[0] &&
+                 vndf->shape[1] == th->shape[0] && vndf->shape[2] >= 2 &&
+                 vndf->shape[3] >= 2, vndf,
+             "float32 [phi_i, theta_i, >= 2, >= 2]");
+    RGL_WANT(lum->dtype == 10 && lum->ndim == 4 &&
+                 lum->shape[0] == phi->shape[0] &&
+                 lum->shape[1] == th->shape[0] && lum->shape[2] >= 2 &&
+                 lum->shape[2] == lum->shape[3], lum,
+             "float32 [phi_i, theta_i, N, N]");
+    if (wl) RGL_WANT(wl->dtype == 10 && wl->ndim == 1, wl, "float32, 1-D");
+    RGL_WANT(sp->dtype == 10 && sp->ndim == 5 &&
+                 sp->shape[0] == phi->shape[0] &&
+                 sp->shape[1] == th->shape[0] &&
+                 sp->shape[2] == (wl ? wl->shape[0] : 3) &&
+                 sp->shape[3] == lum->shape[2] &&
+                 sp->shape[4] == lum->shape[3], sp,
+             wl ? "float32 [phi_i, theta_i, wavelengths, N, N] (N of luminance)"
+                : "float32 [phi_i, theta_i, 3, N, N] (N of luminance)");
+#undef RGL_WANT
+    if (bad) {
+        char got[160];
+        const rgl_info_field *b = rgl_find(f, n, bad);
+        rgl_shape_text(b, got, sizeof got);
+        tsb_diag_set(diag, "'%s': RGL .bsdf field \"%s\" is %s, Mitsuba's "
+                     "measured needs %s", path, b->name, got, want);
+        return TSB_ERR_FORMAT;
+    }
+    return TSB_OK;
+}
+
+/* The header: every field's name, type, shape and place, checked against
+ * the file's size before a byte of data is read. */
+static tsb_status rgl_header(int fd, const char *path, long long size,
+                             rgl_info_field **out, int *count,
+                             unsigned char version[2], tsb_diag *diag)
+{
+    unsigned char b[18];
+    *out = NULL;
+    tsb_status st = rgl_pread(fd, path, size, 0, b, 18, "the header", diag);
+    if (st != TSB_OK) return st;
+    version[0] = b[12];
+    version[1] = b[13];
+    if (b[12] != 1 || b[13] != 0) {
+        tsb_diag_set(diag, "'%s': tensor_file version %u.%u, only 1.0 is "
+                     "known", path, b[12], b[13]);
+        return TSB_ERR_FORMAT;
+    }
+    uint64_t n = rgl_le(b + 14, 4);
+    if (n < 1 || n > RGL_MAX_FIELDS) {
+        tsb_diag_set(diag, "'%s': tensor_file with %llu fields (1 to %d "
+                     "allowed)", path, (unsigned long long)n, RGL_MAX_FIELDS);
+        return TSB_ERR_FORMAT;
+    }
+    rgl_info_field *f = calloc((size_t)n, sizeof *f);
+    if (!f) return no_memory(diag, path);
+    uint64_t pos = 18;
+    char what[96];
+    for (uint64_t i = 0; i < n; ++i) {
+        rgl_info_field *x = &f[i];
+        unsigned char h[11], name[65535];
+        snprintf(what, sizeof what, "the header of field %llu",
+                 (unsigned long long)i);
+        st = rgl_pread(fd, path, size, pos, h, 2, what, diag);
+        if (st != TSB_OK) break;
+        size_t len = (size_t)rgl_le(h, 2);
+        st = rgl_pread(fd, path, size, pos + 2, name, len, what, diag);
+        if (st != TSB_OK) break;
+        size_t keep = len < sizeof x->raw - 1 ? len : sizeof x->raw - 1;
+        memcpy(x->raw, name, keep);
+        x->raw[keep] = '\0';
+        {
+            text_buf t;
+            tb_init(&t, x->name, sizeof x->name);
+            tb_escaped(&t, (const char *)name, len);
+            tb_finish(&t);
+        }
+        st = rgl_pread(fd, path, size, pos + 2 + len, h, 11, what, diag);
+        if (st != TSB_OK) break;
+        x->ndim = (int)rgl_le(h, 2);
+        x->dtype = h[2];
+        x->offset = rgl_le(h + 3, 8);
+        pos += 2 + len + 11;
+        if (len == 0 || memchr(name, '\0', len)) {
+            tsb_diag_set(diag, "'%s': tensor_file field %llu has %s name",
+                         path, (unsigned long long)i,
+                         len == 0 ? "an empty" : "a NUL in its");
+            st = TSB_ERR_FORMAT;
+            break;
+        }
+        if (x->ndim > RGL_MAX_NDIM) {
+            tsb_diag_set(diag, "'%s': tensor_file field \"%s\" has %d "
+                         "dimensions (at most %d)", path, x->name, x->ndim,
+                         RGL_MAX_NDIM);
+            st = TSB_ERR_FORMAT;
+            break;
+        }
+        if (!rgl_dtype_size(x->dtype)) {
+            tsb_diag_set(diag, "'%s': tensor_file field \"%s\" has the "
+                         "unknown dtype %d", path, x->name, x->dtype);
+            st = TSB_ERR_FORMAT;
+            break;
+        }
+        unsigned char sh[8 * RGL_MAX_NDIM];
+        st = rgl_pread(fd, path, size, pos, sh, 8 * (size_t)x->ndim, what,
+                       diag);
+        if (st != TSB_OK) break;
+        pos += 8 * (uint64_t)x->ndim;
+        x->count = 1;
+        int too_big = 0;
+        for (int d = 0; d < x->ndim; ++d) {
+            x->shape[d] = rgl_le(sh + 8 * d, 8);
+            if (x->shape[d] && x->count > ((uint64_t)1 << 62) / x->shape[d])
+                too_big = 1;
+            else
+                x->count *= x->shape[d];
+        }
+        x->bytes = x->count * (uint64_t)rgl_dtype_size(x->dtype);
+        if (too_big) {
+            tsb_diag_set(diag, "'%s': tensor_file field \"%s\" has a shape "
+                         "of more than 2^62 elements", path, x->name);
+            st = TSB_ERR_FORMAT;
+            break;
+        }
+        for (uint64_t k = 0; k < i; ++k) {
+            if (strcmp(f[k].raw, x->raw) == 0 && len < sizeof x->raw) {
+                tsb_diag_set(diag, "'%s': tensor_file field \"%s\" appears "
+                             "twice", path, x->name);
+                st = TSB_ERR_FORMAT;
+                break;
+            }
+        }
+        if (st != TSB_OK) break;
+    }
+    for (uint64_t i = 0; st == TSB_OK && i < n; ++i) {
+        const rgl_info_field *x = &f[i];
+        if (x->offset % 8 != 0) {
+            tsb_diag_set(diag, "'%s': tensor_file field \"%s\" at offset "
+                         "%llu, not a multiple of 8", path, x->name,
+                         (unsigned long long)x->offset);
+            st = TSB_ERR_FORMAT;
+        } else if (x->bytes && x->offset < pos) {
+            tsb_diag_set(diag, "'%s': tensor_file field \"%s\" at offset "
+                         "%llu, inside the header (%llu bytes)", path,
+                         x->name, (unsigned long long)x->offset,
+                         (unsigned long long)pos);
+            st = TSB_ERR_FORMAT;
+        } else if (x->offset > (uint64_t)size ||
+                   x->bytes > (uint64_t)size - x->offset) {
+            tsb_diag_set(diag, "'%s': truncated RGL .bsdf file: field \"%s\" "
+                         "ends at byte %llu, the file has %lld", path,
+                         x->name, (unsigned long long)(x->offset + x->bytes),
+                         size);
+            st = TSB_ERR_FORMAT;
+        }
+    }
+    if (st != TSB_OK) {
+        free(f);
+        return st;
+    }
+    *out = f;
+    *count = (int)n;
+    return TSB_OK;
+}
+
+/* Adds n values of a field's dtype (little-endian bytes) to c. */
+static void rgl_stats(tsb_info_channel *c, int dtype, const unsigned char *p,
+                      size_t n)
+{
+    int sz = rgl_dtype_size(dtype);
+    for (size_t i = 0; i < n; ++i, p += sz) {
+        uint64_t u = rgl_le(p, sz);
+        double v;
+        switch (dtype) {
+        case 2: v = (double)(int8_t)(u & 0xff) ; break;
+        case 4: v = u >= 0x8000u ? (double)u - 65536.0 : (double)u; break;
+        case 6: v = u >= 0x80000000u ? (double)u - 4294967296.0 : (double)u; break;
+        case 8: v = u >> 63 ? -(double)(~u + 1) : (double)u; break;
+        case 9: v = tsb_half_to_float((uint16_t)u); break;
+        case 10: {
+            uint32_t w = (uint32_t)u;
+            float fl;
+            memcpy(&fl, &w, 4);
+            v = fl;
+            break;
+        }
+        case 11: memcpy(&v, &u, 8); break;
+        default: v = (double)u; break;
+        }
+        stats_add(c, v);
+    }
+}
+
+static tsb_status rgl_info(const char *path, int fd, long long size,
+                           tsb_info *info, tsb_diag *diag)
+{
+    rgl_info_field *f = NULL;
+    int n = 0;
+    unsigned char version[2];
+    tsb_status st = rgl_header(fd, path, size, &f, &n, version, diag);
+    if (st != TSB_OK) return st;
+    st = rgl_check_fields(f, n, path, diag);
+    if (st != TSB_OK) {
+        free(f);
+        return st;
+    }
+    tsb_info_part *part = calloc(1, sizeof *part);
+    tsb_info_channel *ch = calloc((size_t)n, sizeof *ch);
+    tsb_info_attr *at = calloc((size_t)n + 2, sizeof *at);
+    unsigned char *buf = malloc(RGL_CHUNK);
+    if (!part || !ch || !at || !buf) {
+        free(part);
+        free(ch);
+        free(at);
+        free(buf);
+        free(f);
+        return no_memory(diag, path);
+    }
+    const rgl_info_field *lum = rgl_find(f, n, "luminance");
+    info->kind = TSB_INFO_RGL;
+    info->dims[0] = (int)lum->shape[0];
+    info->dims[1] = (int)lum->shape[1];
+    info->dims[2] = (int)lum->shape[2];
+    info->part_count = 1;
+    info->parts = part;
+    copy_name(part->name, sizeof part->name, "fields");
+    part->width = (int)lum->shape[3];
+    part->height = (int)lum->shape[2];
+    copy_name(part->storage, sizeof part->storage, "tensor");
+    copy_name(part->compression, sizeof part->compression, "none");
+    part->channels = ch;
+    part->channel_count = n;
+    part->attrs = at;
+    part->attr_count = n + 2;
+    copy_name(at[0].name, sizeof at[0].name, "version");
+    copy_name(at[0].type, sizeof at[0].type, "uint8[2]");
+    snprintf(at[0].value, sizeof at[0].value, "%u.%u", version[0], version[1]);
+    copy_name(at[1].name, sizeof at[1].name, "description");
+    copy_name(at[1].type, sizeof at[1].type, "string");
+    for (int i = 0; st == TSB_OK && i < n; ++i) {
+        tsb_info_attr *a = &at[i + 2];
+        copy_name(a->name, sizeof a->name, f[i].name);
+        rgl_shape_text(&f[i], a->type, sizeof a->type);
+        snprintf(a->value, sizeof a->value, "offset %llu, %llu bytes",
+                 (unsigned long long)f[i].offset,
+                 (unsigned long long)f[i].bytes);
+        memcpy(ch[i].name, f[i].name, sizeof ch[i].name);
+        copy_name(ch[i].type, sizeof ch[i].type, rgl_dtype_name(f[i].dtype));
+        ch[i].x_sampling = ch[i].y_sampling = 1;
+        stats_start(&ch[i]);
+        const int sz = rgl_dtype_size(f[i].dtype);
+        const int is_desc = strcmp(f[i].raw, "description") == 0;
+        text_buf t;
+        if (is_desc) {
+            tb_init(&t, at[1].value, sizeof at[1].value);
+            tb_putc(&t, '"');
+        }
+        for (uint64_t done = 0; st == TSB_OK && done < f[i].bytes;) {
+            size_t k = f[i].bytes - done < RGL_CHUNK ? (size_t)(f[i].bytes - done)
+                                                     : RGL_CHUNK;
+            k -= k % (size_t)sz;
+            st = rgl_pread(fd, path, size, f[i].offset + done, buf, k,
+                           "a field", diag);
+            if (st != TSB_OK) break;
+            rgl_stats(&ch[i], f[i].dtype, buf, k / (size_t)sz);
+            if (is_desc) tb_escaped(&t, (const char *)buf, k);
+            done += k;
+        }
+        if (is_desc) {
+            tb_putc(&t, '"');
+            tb_finish(&t);
+        }
+        stats_end(&ch[i]);
+    }
+    free(buf);
+    free(f);
+    return st;
+}
+
+/* ------------------------------------------------------------------ */
 /* OpenEXR: the stream and the error handler.                          */
 /* ------------------------------------------------------------------ */
 
@@ -1093,7 +1512,17 @@ tsb_status tsb_info_read(const char *path, tsb_info **info, tsb_diag *diag)
     }
     out->file_size = (long long)sb.st_size;
     tsb_status st;
-    if (got >= 4 && memcmp(head, exr_magic, 4) == 0) {
+    if (got == sizeof head && memcmp(head, rgl_magic, sizeof head) == 0) {
+        st = rgl_info(path, fd, out->file_size, out, diag);
+        close(fd);
+    } else if (got < sizeof head && got > 0 && out->file_size == (long long)got &&
+               memcmp(head, rgl_magic, got) == 0) {
+        close(fd);
+        tsb_diag_set(diag, "'%s': truncated RGL .bsdf file: %lld bytes, not "
+                     "even the 12-byte magic \"tensor_file\\0\"", path,
+                     out->file_size);
+        st = TSB_ERR_FORMAT;
+    } else if (got >= 4 && memcmp(head, exr_magic, 4) == 0) {
         st = exr_info(path, fd, (int64_t)sb.st_size, out, diag);
         close(fd);
     } else if ((got == sizeof head && tsb_merl_header_ok(head)) ||

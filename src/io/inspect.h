@@ -6,7 +6,11 @@
 
 #include "tsbrdf.h"
 
-typedef enum tsb_info_kind { TSB_INFO_MERL = 1, TSB_INFO_EXR = 2 } tsb_info_kind;
+typedef enum tsb_info_kind {
+    TSB_INFO_MERL = 1,
+    TSB_INFO_EXR = 2,
+    TSB_INFO_RGL = 3          /* an RGL .bsdf (tensor_file) container      */
+} tsb_info_kind;
 
 typedef struct tsb_info_channel {
     char name[64];

@@ -547,6 +547,13 @@ static tsb_status small_fields(const tsb_model *m, const rgl_field *f,
         c->D = tsb_facet_D(m->mat.c, c->alpha_deg); /* eq. (5) */
         c->jac = 2.0 * TSB_PI * TSB_PI * u * c->sin_m;
     }
+    /* The reader's pdf is luminance / J, J ~ u_x^3 near the pole, and
+     * luminance is bilinear: a nonzero value at the first node off the pole
+     * makes the pdf grow as 1 / u_x^2 toward it (a spike at the mirror
+     * direction of any lobe that peaks there). With the first two columns
+     * 0 the pdf stays bounded; the cap left unsampled is theta_m < 90 /
+     * (N - 1)^2 deg (4e-9 sr by default). */
+    if (N >= 4) col[1].jac = 0.0;
     for (int j = 0; j < N; ++j) {
         double u = (double)j / (N - 1);
         tsb_sincos_deg((2.0 * u - 1.0) * 180.0, &row[j].sin_p, &row[j].cos_p);

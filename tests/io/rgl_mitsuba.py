@@ -146,7 +146,7 @@ def chi2_child(files):
             sample, pdf = BSDFAdapter("measured", {"type": "measured", "filename": path},
                                       wi=mi.Vector3f(float(np.sin(s)), 0.0, float(np.cos(s))))
             test = ChiSquareTest(domain=SphericalDomain(), sample_func=sample,
-                                 pdf_func=pdf, sample_dim=3)
+                                 pdf_func=pdf, sample_dim=3, ires=16)
             good = bool(test.run())
             ok &= good
             log("%-10s chi2 psi %4.1f: p = %.3g  %.1f s  %s" %

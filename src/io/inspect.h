@@ -51,13 +51,22 @@ typedef struct tsb_info {
 
 /* Reads the file at path and fills a newly allocated description (free it
  * with tsb_info_free; *info is NULL on failure). The kind is told by
- * content, not by name: an EXR file by its magic number 76 2f 31 01; a MERL
+ * content, not by name: an RGL .bsdf by its magic "tensor_file\0"; an EXR
+ * file by its magic number 76 2f 31 01; a MERL
  * table by its header 90 90 180 or its size, then checked as
  * tsb_merl_read() does (so a table of the wrong size is a truncated or
  * oversized table, with that said in diag).
  *   MERL: one part "table", channels R, G, B of type "double", with the
  *   statistics of the values a reader sees: stored value times the
  *   channel's scale (the -1 "no data" of measured tables is negative).
+ *   RGL: one part "fields" (width x height = luminance's N x N), dims =
+ *   (phi_i, theta_i, N) counts; one channel per field in file order (name,
+ *   type "uint8", "float32", ..., count = elements, statistics of the
+ *   values); attributes: "version" ("1.0"), "description" (its text,
+ *   quoted and escaped), then per field its name, type "float32[1, 64, 3,
+ *   160, 160]" and value "offset O, B bytes". Malformed containers (see
+ *   formats/rgl-bsdf.md) and files that lack or mistype a field Mitsuba's
+ *   measured needs are TSB_ERR_FORMAT with the reason.
  *   EXR: every part with its attributes (sorted by name, values as text:
  *   shortest round-trip numbers, strings quoted, other types "<N
  *   bytes>") and channels. Names and strings from the file are printable

@@ -233,8 +233,8 @@ typedef struct col_sample {   /* one u_x node: theta_m */
  * FRESNEL_NODES + 1 equally spaced nodes, read back with the cubic through
  * the four nearest nodes. F is a smooth function of cos psi' for every
  * index with k > 0 or n >= 1, and the cubic's error (h^4 / 24 |F''''|,
- * h = 1/4096) is then far below the float rounding of the file (the test
- * holds the stored values to the exact model within 1e-6); an index with
+ * h = 1/4096) is then far below the float rounding of the file (test_rgl
+ * holds every stored value to the exact model within 1e-6); an index with
  * k = 0 and n < 1 has a kink (total reflection from vacuum): the bake
  * then evaluates F at each cell. Exact F per cell costs ~20 ns a channel,
  * three times what the rest of a cell costs. */
@@ -261,7 +261,7 @@ static fresnel_node *fresnel_table(const tsb_model *m)
     return t;
 }
 
-static void fresnel_at(const fresnel_node *t, double cos_d,
+static void fresnel_at(const fresnel_node *t, const int *src, double cos_d,
                        double F[TSB_CHANNELS])
 {
     double x = cos_d * FRESNEL_NODES;
@@ -275,9 +275,11 @@ static void fresnel_at(const fresnel_node *t, double cos_d,
     double w1 = u * (u - 2.0) * (u - 3.0) / 2.0;
     double w2 = -u * (u - 1.0) * (u - 3.0) / 2.0;
     double w3 = u * (u - 1.0) * (u - 2.0) / 6.0;
-    for (int c = 0; c < TSB_CHANNELS; ++c)
-        F[c] = w0 * t[s].F[c] + w1 * t[s + 1].F[c] + w2 * t[s + 2].F[c] +
-               w3 * t[s + 3].F[c];
+    for (int c = 0; c < TSB_CHANNELS; ++c) /* each distinct (n, k) once */
+        F[c] = src[c] >= 0 && src[c] < c
+                   ? F[src[c]]
+                   : w0 * t[s].F[c] + w1 * t[s + 1].F[c] +
+                         w2 * t[s + 2].F[c] + w3 * t[s + 3].F[c];
 }
 
 typedef struct row_sample {   /* one u_y node: phi_m */
@@ -386,15 +388,23 @@ static void bake_slice(rgl_job *job, int t, double *val, float *out)
     const int masking = (m->mat.effects & TSB_EFFECT_MASKING) != 0;
     const double sv = sin(job->theta[t]), cv = cos(job->theta[t]);
     const double s4 = job->sigma4[t];
-    double *lum = val;
+    double *lum = val, *jacs = val + NN; /* y J; J (0 below the horizon) */
+    double a[TSB_RGL_MAX_GRID], b[TSB_RGL_MAX_GRID], k[TSB_RGL_MAX_GRID];
     double sum_yj = 0.0, sum_j = 0.0;
+    for (int i = 0; i < N; ++i) { /* what depends on theta_m alone */
+        a[i] = sv * job->col[i].sin_m;
+        b[i] = cv * job->col[i].cos_m;
+        k[i] = s4 / job->col[i].ndf;
+    }
     for (int j = 0; j <= (N - 1) / 2; ++j) {
         if (cancelled(job)) return;
         const row_sample *r = &job->row[j];
+        const double w = (j == N - 1 - j) ? 1.0 : 2.0;
+        const size_t row = (size_t)j * N, mirror = (size_t)(N - 1 - j) * N;
         for (int i = 0; i < N; ++i) {
             const col_sample *c = &job->col[i];
             double rho[TSB_CHANNELS] = { 0.0, 0.0, 0.0 };
-            double cos_d = sv * c->sin_m * r->cos_p + cv * c->cos_m;
+            double cos_d = a[i] * r->cos_p + b[i];
             double cos_l = 2.0 * cos_d * c->cos_m - cv;
             double y = 0.0, jac = 0.0;
             if (cos_d > 0.0 && cos_l > 0.0) {
@@ -402,7 +412,7 @@ static void bake_slice(rgl_job *job, int t, double *val, float *out)
                     /* tsb_eval_pair's terms, D per column and F from
                      * the bake's table (see fresnel_table) */
                     double F[TSB_CHANNELS];
-                    fresnel_at(job->fresnel, cos_d, F);
+                    fresnel_at(job->fresnel, m->fresnel_src, cos_d, F);
                     int divergent;
                     double lo = cos_l < cv ? cos_l : cv;
                     double hi = cos_l < cv ? cv : cos_l;
@@ -422,17 +432,18 @@ static void bake_slice(rgl_job *job, int t, double *val, float *out)
                     rho[ch] *= cos_l;
                     y += rho[ch];
                 }
-                y /= TSB_CHANNELS;
+                /* y: the sum of the channels (the luminance is
+                 * normalized and its floor relative: no need to divide) */
                 if (!(y <= DBL_MAX)) y = DBL_MAX;
                 jac = c->jac * 4.0 * cos_d;
             }
             for (int ch = 0; ch < TSB_CHANNELS; ++ch) {
-                float v = to_f32(rho[ch] * s4 / c->ndf);
-                out[ch * NN + (size_t)j * N + i] = v;
-                out[ch * NN + (size_t)(N - 1 - j) * N + i] = v;
+                float v = to_f32(rho[ch] * k[i]);
+                out[ch * NN + row + i] = v;
+                out[ch * NN + mirror + i] = v;
             }
-            lum[(size_t)j * N + i] = y * jac;
-            double w = (j == N - 1 - j) ? 1.0 : 2.0;
+            lum[row + i] = y * jac;
+            jacs[row + i] = jac;
             sum_yj += w * y * jac;
             sum_j += w * jac;
         }
@@ -444,15 +455,13 @@ static void bake_slice(rgl_job *job, int t, double *val, float *out)
                                                  : 1.0;
     double total = 0.0;
     for (int j = 0; j <= (N - 1) / 2; ++j) {
+        double rt = 0.0;
         for (int i = 0; i < N; ++i) {
             double *l = &lum[(size_t)j * N + i];
-            double cos_d = sv * job->col[i].sin_m * job->row[j].cos_p +
-                           cv * job->col[i].cos_m;
-            double cos_l = 2.0 * cos_d * job->col[i].cos_m - cv;
-            if (cos_d > 0.0 && cos_l > 0.0) /* above the horizon */
-                *l += floor_w * job->col[i].jac * 4.0 * cos_d;
-            total += (j == N - 1 - j ? 1.0 : 2.0) * *l;
+            *l += floor_w * jacs[(size_t)j * N + i]; /* 0 below the horizon */
+            rt += *l;
         }
+        total += (j == N - 1 - j ? 1.0 : 2.0) * rt;
     }
     double scale = total > 0.0 ? (double)NN / total : 1.0;
     float *lo = out + 3 * NN;
@@ -633,7 +642,7 @@ tsb_status tsb_rgl_bake_file(const tsb_model *model,
         const size_t NN = (size_t)N * N;
         TSB_OMP(omp parallel num_threads(threads))
         {
-            double *val = malloc(sizeof *val * NN);
+            double *val = malloc(sizeof *val * 2 * NN);
             float *out = malloc(sizeof *out * 4 * NN);
             if (!val || !out) fail(&job, TSB_ERR_NOMEM, NULL);
             TSB_OMP(omp for schedule(dynamic, 1))

@@ -3,7 +3,8 @@
  *
  * libtsbrdf evaluates the Torrance-Sparrow (1967) model of reflection from
  * rough surfaces in double precision and bakes it into the files renderers
- * already read (MERL-style .binary tables). The paper is
+ * already read (MERL-style .binary tables, RGL .bsdf files for Mitsuba 3).
+ * The paper is
  *
  *   K. E. Torrance and E. M. Sparrow, "Theory for Off-Specular Reflection
  *   From Roughened Surfaces", J. Opt. Soc. Am. 57(9), 1105-1114 (1967).
@@ -466,8 +467,7 @@ TSB_API void tsb_merl_lookup(const double *table, double theta_in, double phi_in
                      double theta_out, double phi_out, double rgb[3]);
 
 /* ------------------------------------------------------------------ */
-/* RGL .bsdf files (formats/rgl-bsdf.md): Mitsuba 3 and pbrt-v4        */
-/* `measured`.                                                          */
+/* RGL .bsdf files (formats/rgl-bsdf.md): Mitsuba 3 `measured`.        */
 /* ------------------------------------------------------------------ */
 #define TSB_RGL_DEFAULT_THETA 64   /* theta_i nodes                       */
 #define TSB_RGL_DEFAULT_GRID 160   /* N: the N x N half-vector grid       */
@@ -485,7 +485,8 @@ typedef struct tsb_rgl_options {
 
 /* Bakes the model into an RGL .bsdf file (the "tensor_file" container of
  * Dupuy and Jakob's RGL material database, RGB, isotropic) that Mitsuba 3's
- * and pbrt-v4's `measured` material load. The table is written with the
+ * `measured` material loads in its RGB variants (pbrt-v4's `measured`
+ * reads only spectral files: not these). The table is written with the
  * identity warp: rgb holds f cos(theta) of the light direction times
  * 4 sigma / ndf at the nodes of the reader's half-vector grid, for T
  * theta_i nodes (0 to 89.9 deg, denser toward grazing), 0 below the

@@ -1,5 +1,5 @@
 /* rgl_bsdf.c - RGL .bsdf files (Dupuy & Jakob 2018), the `measured`
- * material of Mitsuba 3 and pbrt-v4 (formats/rgl-bsdf.md is the
+ * material of Mitsuba 3 (formats/rgl-bsdf.md is the
  * byte-level description).
  *
  * The file is a "tensor_file" container of nine fields. The RGL format

@@ -13,8 +13,13 @@
 
 static const cli_help help = {
     "FILE",
-    "Describes FILE, a MERL .binary table or any OpenEXR file (ours or\n"
-    "anyone's), recognized by its content, not its name.\n\n"
+    "Describes FILE, a MERL .binary table, an RGL .bsdf file or any OpenEXR\n"
+    "file (ours or anyone's), recognized by its content, not its name.\n\n"
+    "For an RGL .bsdf file: the container version, the description (the\n"
+    "model and its parameters, for ours), every field with its type, shape,\n"
+    "offset and size, and its values; a truncated or malformed file (bad\n"
+    "magic, a field beyond the end, misaligned, unknown type, a field\n"
+    "Mitsuba needs missing or of the wrong shape) is an error.\n"
     "For an EXR file: every part with its data window, storage and\n"
     "compression, every attribute with its type and value, and every\n"
     "channel with its type. For a MERL table: the dimensions and the scale\n"
@@ -27,8 +32,9 @@ static const cli_help help = {
     "(stored value times the channel's scale, 1/sr): the -1 'no data' of\n"
     "measured tables counts as negative.",
     "  0  the file was described\n"
-    "  1  FILE is missing or unreadable, truncated or damaged, or neither a\n"
-    "     MERL table nor an OpenEXR file; standard output not writable\n"
+    "  1  FILE is missing or unreadable, truncated or damaged, or none of\n"
+    "     a MERL table, an RGL .bsdf and an OpenEXR file; standard output\n"
+    "     not writable\n"
     "  2  a usage error: no FILE, more than one, or an unknown option",
     NULL};
 
@@ -147,6 +153,26 @@ static void print_exr(const tsb_info *info)
     }
 }
 
+/* An RGL .bsdf file: the container, the description, then each field with
+ * its type, shape and place (the attributes after version and the
+ * description, in field order) and its values (the channels). */
+static void print_rgl(const tsb_info *info)
+{
+    const tsb_info_part *p = &info->parts[0];
+    char size[32];
+    const char *version = p->attr_count > 0 ? p->attrs[0].value : "?";
+    printf("kind: RGL .bsdf (tensor_file %s), %d fields, %s bytes\n", version,
+           p->channel_count, grouped(info->file_size, size, sizeof size));
+    if (p->attr_count > 1)
+        printf("description: %s\n", p->attrs[1].value);
+    printf("fields:\n");
+    for (int a = 2; a < p->attr_count; ++a)
+        printf("  %s (%s) %s\n", p->attrs[a].name, p->attrs[a].type,
+               p->attrs[a].value);
+    printf("values:\n");
+    print_channels(p, 0);
+}
+
 static int run(cli_base *b)
 {
     tsb_info *info = NULL;
@@ -161,6 +187,8 @@ static int run(cli_base *b)
     printf("file: %s\n", b->words[0]);
     if (info->kind == TSB_INFO_MERL)
         print_merl(info);
+    else if (info->kind == TSB_INFO_RGL)
+        print_rgl(info);
     else
         print_exr(info);
     tsb_info_free(info);
@@ -169,5 +197,5 @@ static int run(cli_base *b)
 
 /* It has no options of its own. */
 const cli_command cli_info_command = {
-    .name = "info", .summary = "describe a MERL table or an EXR file",
+    .name = "info", .summary = "describe a MERL table, an RGL .bsdf or an EXR file",
     .help = &help, .words = 1, .size = sizeof(cli_base), .run = run};

@@ -832,6 +832,66 @@ static void test_bake_sigint_new_file(void **state)
 
 /* lookup at paper angles equals eval at the centre of the bin MERL's
  * reader picks for them (the bake samples bin centres). */
+/* RGL .bsdf through the program: the name or --format picks the kind, a
+ * name that tells neither is a usage error, options of the other kind are
+ * refused, the file is whole (its size, and info reads it as RGL) and the
+ * same bytes for any thread count. */
+static void test_bake_rgl(void **state)
+{
+    fixture *f = *state;
+    char bsdf[700], dat[700], one[700];
+    run_result r;
+
+    snprintf(bsdf, sizeof bsdf, "%s/t.bsdf", f->dir);
+    snprintf(dat, sizeof dat, "%s/t.dat", f->dir);
+    snprintf(one, sizeof one, "%s/t1.bsdf", f->dir);
+    RUN(&r, "bake", "-o", dat);
+    assert_failed(&r, 2, "tsbrdf: bake: cannot tell the format");
+    run_free(&r);
+    assert_int_equal(count_entries(f->dir), 0);
+    BAD_BAKE(state, 2, "--grid is for --format rgl", "--grid", "8");
+    BAD_BAKE(state, 2, "--theta-count is for --format rgl", "--theta-count", "8");
+    RUN(&r, "bake", "-o", bsdf, "--supersample", "2");
+    assert_failed(&r, 2, "--supersample is for --format merl");
+    run_free(&r);
+    RUN(&r, "bake", "-o", bsdf, "--grid", "1");
+    assert_failed(&r, 2, "--grid");
+    run_free(&r);
+    assert_int_equal(count_entries(f->dir), 0);
+
+    RUN(&r, "bake", "-o", bsdf);
+    assert_ok(&r);
+    run_free(&r);
+    assert_int_equal(file_size(bsdf), 26281920L);
+    RUN(&r, "info", bsdf);
+    assert_ok(&r);
+    assert_contains(r.out, "kind: RGL .bsdf (tensor_file 1.0), 9 fields, 26,281,920 bytes");
+    assert_contains(r.out, "Torrance-Sparrow");
+    assert_contains(r.out, "  rgb (float32[1, 64, 3, 160, 160])");
+    assert_null(strstr(r.out, "wavelengths"));
+    run_free(&r);
+
+    RUN(&r, "bake", "--format", "rgl", "--material", "gold", "--theta-count", "9",
+        "--grid", "20", "--threads", "1", "-o", dat);
+    assert_ok(&r);
+    run_free(&r);
+    RUN(&r, "bake", "--format=rgl", "--material", "gold", "--theta-count", "9",
+        "--grid", "20", "--threads", "2", "-o", one);
+    assert_ok(&r);
+    run_free(&r);
+    size_t n1, n2;
+    char *a = read_whole(dat, &n1), *b = read_whole(one, &n2);
+    assert_int_equal(n1, n2);
+    assert_memory_equal(a, b, n1);
+    free(a);
+    free(b);
+    /* a cut file is an error of info, not a description */
+    write_file(dat, "tensor_file\0\1\0", 15);
+    RUN(&r, "info", dat);
+    assert_failed(&r, 1, "tsbrdf: info: ");
+    run_free(&r);
+}
+
 static void test_bake_lookup_round_trip(void **state)
 {
     static const double angles[][3] = {
@@ -1066,6 +1126,7 @@ int main(void)
         T(test_bake_sigint),
         T(test_bake_sigterm),
         T(test_bake_sigint_new_file),
+        T(test_bake_rgl),
         T(test_bake_lookup_round_trip),
         T(test_lookup_stdin_and_horizon),
         T(test_lookup_usage),

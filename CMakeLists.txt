@@ -83,6 +83,7 @@ set(TSB_IO_SOURCES
   src/io/atomic_file.c
   src/io/input.c
   src/io/numbers.c
+  src/io/work.c
   src/io/merl.c
   src/io/rgl_bsdf.c
   src/io/exr_pixels.c

@@ -13,6 +13,7 @@
  * cos th) (core.h), the only term that needs all three angles. */
 #include "io.h"
 #include "merl.h"
+#include "work.h"
 
 #include <errno.h>
 #include <float.h>
@@ -184,13 +185,8 @@ typedef struct bake_job {
     const struct straddle_axis *sth, *std; /* straddling bins' sub-samples */
     double *table;            /* the whole table, or NULL to stream...    */
     tsb_safe_file *file;      /* ...each slab into this file as it is done */
-    tsb_progress_fn progress;
-    void *progress_user;
-    int cancel;               /* shared: stop (user, or a failure); atomic */
-    int units_done;           /* shared: only in the critical section     */
-    int units;                /* progress steps: slabs, or rows if slow   */
-    tsb_status error;         /* first failure: only in the critical section */
-    tsb_diag *diag;           /* its detail                               */
+    tsb_work work;            /* progress (slabs, or rows if slow), cancel,
+                                 the first failure (work.h)               */
 } bake_job;
 
 static tsb_status check_options(const tsb_bake_options *opt)
@@ -207,13 +203,7 @@ static tsb_status check_options(const tsb_bake_options *opt)
     return TSB_OK;
 }
 
-static int cancelled(bake_job *job)
-{
-    int v;
-    TSB_OMP(omp atomic read)
-    v = job->cancel;
-    return v;
-}
+static int cancelled(bake_job *job) { return tsb_work_cancelled(&job->work); }
 
 /* Adds rho of the sample points (h, d, phi[k * n + c]) of one row to the
  * accumulators acc[ch * NP + k]: everything that depends only on theta_h
@@ -471,23 +461,6 @@ static int straddle_value(const tsb_model *m, const straddle_axis *th,
     return 1;
 }
 
-/* Reports a finished unit of work (a slab; a row of one when
- * supersampling makes slabs slow); called by whichever thread finished
- * it, one at a time, so the fraction only grows. */
-static void unit_done(bake_job *job)
-{
-    if (!job->progress) return;
-    TSB_OMP(omp critical(tsb_merl_progress))
-    {
-        job->units_done++;
-        if (!cancelled(job) &&
-            job->progress(job->progress_user,
-                          (double)job->units_done / job->units)) {
-            TSB_OMP(omp atomic write)
-            job->cancel = 1;
-        }
-    }
-}
 
 /* Bakes the theta_h slab i: ND * NP bins per channel, channel ch of bin
  * (j, k) at out[ch * stride + j * NP + k]. */
@@ -543,7 +516,7 @@ static void bake_slab(bake_job *job, int i, double *out, size_t stride)
                 row[(size_t)ch * stride + (size_t)k] = v <= DBL_MAX ? v : DBL_MAX;
             }
         }
-        if (job->units > NH) unit_done(job);
+        if (job->work.units > NH) tsb_work_unit_done(&job->work);
     }
 }
 
@@ -589,19 +562,6 @@ static tsb_status make_tables(const tsb_model *m, tsb_sample sample, int n,
     return TSB_OK;
 }
 
-/* Records the first failure of any thread and stops the others. */
-static void fail(bake_job *job, tsb_status st, const tsb_diag *why)
-{
-    TSB_OMP(omp critical(tsb_merl_error))
-    {
-        if (job->error == TSB_OK) {
-            job->error = st;
-            if (why && job->diag) *job->diag = *why;
-        }
-    }
-    TSB_OMP(omp atomic write)
-    job->cancel = 1;
-}
 
 /* Writes slab i (three runs of ND * NP doubles, one per plane) at its
  * place in the file. The slab buffer is the thread's own, so it may be
@@ -618,7 +578,7 @@ static void stream_slab(bake_job *job, int i, double *buf)
                                           HEADER_BYTES + 8 * (long long)value,
                                           &why);
         if (st != TSB_OK) {
-            fail(job, st, &why);
+            tsb_work_fail(&job->work, st, &why);
             return;
         }
     }
@@ -663,7 +623,7 @@ static tsb_status run_bake(bake_job *job, const tsb_bake_options *opt)
         double *buf = NULL;
         if (!job->table) {
             buf = malloc(sizeof *buf * TSB_CHANNELS * ND * NP);
-            if (!buf) fail(job, TSB_ERR_NOMEM, NULL);
+            if (!buf) tsb_work_fail(&job->work, TSB_ERR_NOMEM, NULL);
         }
         TSB_OMP(omp for schedule(dynamic, 1))
         for (int i = 0; i < NH; ++i) {
@@ -675,7 +635,7 @@ static tsb_status run_bake(bake_job *job, const tsb_bake_options *opt)
                 bake_slab(job, i, buf, (size_t)ND * NP);
                 if (!cancelled(job)) stream_slab(job, i, buf);
             }
-            if (job->units == NH) unit_done(job); /* after its write, if any */
+            if (job->work.units == NH) tsb_work_unit_done(&job->work); /* after its write, if any */
         }
         free(buf);
     }
@@ -684,8 +644,7 @@ static tsb_status run_bake(bake_job *job, const tsb_bake_options *opt)
     free(phi);
     free(sth);
     free(std);
-    if (job->error != TSB_OK) return job->error;
-    return job->cancel ? TSB_ERR_CANCELLED : TSB_OK;
+    return tsb_work_result(&job->work);
 }
 
 static const tsb_bake_options default_options = {
@@ -706,12 +665,10 @@ static tsb_status start_job(bake_job *job, const tsb_model *model,
     job->sample = (*opt)->sample;
     job->horizon = (*opt)->horizon;
     job->n = (*opt)->supersample > 1 ? (*opt)->supersample : 1;
-    job->progress = (*opt)->progress;
-    job->progress_user = (*opt)->progress_user;
-    job->error = TSB_OK;
     /* A one-point slab takes a fraction of a millisecond, an N^3-point
      * one N^3 times that (seconds at N = 16): then report rows. */
-    job->units = job->n > 1 ? NH * ND : NH;
+    tsb_work_init(&job->work, (*opt)->progress, (*opt)->progress_user,
+                  job->n > 1 ? NH * ND : NH, NULL);
     return TSB_OK;
 }
 
@@ -811,7 +768,7 @@ tsb_status tsb_merl_bake_file(const tsb_model *model,
     st = tsb_safe_write_at(&f, header, sizeof header, 0, diag);
     if (st == TSB_OK) {
         job.file = &f;
-        job.diag = diag;
+        job.work.diag = diag;
         st = run_bake(&job, opt);
     }
     if (st != TSB_OK) {

@@ -26,6 +26,7 @@
  * written at its offset, so the file is the same byte for byte whatever
  * the number of threads. */
 #include "io.h"
+#include "work.h"
 
 #include <float.h>
 #include <math.h>
@@ -296,12 +297,8 @@ typedef struct rgl_job {
     const row_sample *row;    /* N */
     tsb_safe_file *file;
     uint64_t lum_offset, rgb_offset;
-    tsb_progress_fn progress;
-    void *progress_user;
-    int cancel;               /* shared; atomic                           */
-    int units_done;           /* only in the critical section             */
-    tsb_status error;         /* first failure; only in the critical section */
-    tsb_diag *diag;
+    tsb_work work;            /* progress (theta_i slices), cancel, the
+                                 first failure (work.h)                  */
 } rgl_job;
 
 /* The reader's linear interpolation of a row of n entries at u in [0, 1]
@@ -333,41 +330,9 @@ static double ndf_floor(const tsb_model *m)
     return f > 1e-30 ? f : 1e-30;
 }
 
-static int cancelled(rgl_job *job)
-{
-    int v;
-    TSB_OMP(omp atomic read)
-    v = job->cancel;
-    return v;
-}
+static int cancelled(rgl_job *job) { return tsb_work_cancelled(&job->work); }
 
-static void fail(rgl_job *job, tsb_status st, const tsb_diag *why)
-{
-    TSB_OMP(omp critical(tsb_rgl_error))
-    {
-        if (job->error == TSB_OK) {
-            job->error = st;
-            if (why && job->diag) *job->diag = *why;
-        }
-    }
-    TSB_OMP(omp atomic write)
-    job->cancel = 1;
-}
 
-static void unit_done(rgl_job *job)
-{
-    if (!job->progress) return;
-    TSB_OMP(omp critical(tsb_rgl_progress))
-    {
-        job->units_done++;
-        if (!cancelled(job) &&
-            job->progress(job->progress_user,
-                          (double)job->units_done / job->T)) {
-            TSB_OMP(omp atomic write)
-            job->cancel = 1;
-        }
-    }
-}
 
 static float to_f32(double v)
 {
@@ -492,7 +457,7 @@ static void write_slice(rgl_job *job, int t, const float *out)
         st = tsb_safe_write_at(job->file, out + 3 * NN, 4 * NN,
                                (long long)(job->lum_offset +
                                            (uint64_t)t * 4 * NN), &why);
-    if (st != TSB_OK) fail(job, st, &why);
+    if (st != TSB_OK) tsb_work_fail(&job->work, st, &why);
 }
 
 static tsb_status check_options(const tsb_rgl_options *o)
@@ -631,10 +596,7 @@ tsb_status tsb_rgl_bake_file(const tsb_model *model,
         job.file = &file;
         job.lum_offset = f[F_LUM].offset;
         job.rgb_offset = f[F_RGB].offset;
-        job.progress = opt->progress;
-        job.progress_user = opt->progress_user;
-        job.error = TSB_OK;
-        job.diag = diag;
+        tsb_work_init(&job.work, opt->progress, opt->progress_user, T, diag);
 #ifdef _OPENMP
         int threads = opt->threads > 0 ? opt->threads : omp_get_max_threads();
         if (threads > T) threads = T;
@@ -644,19 +606,18 @@ tsb_status tsb_rgl_bake_file(const tsb_model *model,
         {
             double *val = malloc(sizeof *val * 2 * NN);
             float *out = malloc(sizeof *out * 4 * NN);
-            if (!val || !out) fail(&job, TSB_ERR_NOMEM, NULL);
+            if (!val || !out) tsb_work_fail(&job.work, TSB_ERR_NOMEM, NULL);
             TSB_OMP(omp for schedule(dynamic, 1))
             for (int t = 0; t < T; ++t) {
                 if (cancelled(&job) || !val || !out) continue;
                 bake_slice(&job, t, val, out);
                 if (!cancelled(&job)) write_slice(&job, t, out);
-                unit_done(&job);
+                tsb_work_unit_done(&job.work);
             }
             free(val);
             free(out);
         }
-        if (job.error != TSB_OK) st = job.error;
-        else if (job.cancel) st = TSB_ERR_CANCELLED;
+        st = tsb_work_result(&job.work);
     }
     free(head);
     free(theta);

@@ -269,7 +269,7 @@ static void test_verbose_bake(void **state)
     assert_contains(r.err, "material paper-al, changed by --c --effects\n");
     assert_contains(r.err, "tsbrdf: bake: c = 0.1 per degree\n");
     assert_contains(r.err, "tsbrdf: bake: effects fresnel,diffuse\n");
-    assert_contains(r.err, "tsbrdf: bake: sample centre, 8 points per bin\n");
+    assert_contains(r.err, "tsbrdf: bake: sample centre, 8 points per bin, horizon above\n");
     assert_contains(r.err, "tsbrdf: bake: threads 1\n");
     run_free(&r);
 }

@@ -2,10 +2,14 @@
 #include "driver.h"
 
 #include "signals.h"
+#include "startup.h"
+#include "threads.h"
 
 #include <errno.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 int cli_model(cli_base *b, tsb_path path, tsb_model *model)
 {
@@ -22,6 +26,7 @@ int cli_work_start(cli_base *b)
                   strerror(errno));
         return CLI_FAIL;
     }
+    cli_threads_ready(b->cmd, &b->threads);
     if (b->self->describe)
         b->self->describe(b);
     cli_progress_begin(&b->progress, b->cmd);
@@ -48,13 +53,32 @@ static int long_work(cli_base *b)
                            cli_progress_elapsed(&b->progress));
         return CLI_OK;
     }
-    if (st == TSB_ERR_CANCELLED || cli_interrupted()) {
+    if (cli_interrupted()) {
         cli_error(b->cmd, "interrupted");
         return CLI_FAIL;
     }
+    if (st == TSB_ERR_CANCELLED) /* by a failed write to stdout, stderr */
+        return cli_streams_fail(b->cmd);
     if (cmd->failed)
         return cmd->failed(b, st, &diag);
     return cli_status(b->cmd, b->output, st, &diag);
+}
+
+int cli_streams_fail(const char *cmd)
+{
+    /* With standard error unusable no message is possible. */
+    if (!ferror(stderr) && (fflush(stdout) != 0 || ferror(stdout)))
+        cli_error(cmd, "cannot write to standard output");
+    return CLI_FAIL;
+}
+
+/* The output of a run that failed at its end, if it is a regular file
+ * (never a device such as /dev/null). */
+static void remove_output(const char *path)
+{
+    struct stat st;
+    if (path && lstat(path, &st) == 0 && S_ISREG(st.st_mode))
+        remove(path);
 }
 
 int cli_drive(const cli_command *cmd, int argc, char **argv)
@@ -76,9 +100,19 @@ int cli_drive(const cli_command *cmd, int argc, char **argv)
         rc = CLI_OK; /* the help was printed */
     } else if (rc == CLI_OK) {
         cli_report_init(b->quiet, b->verbose, b->progress_forced);
+        if (!b->quiet)
+            cli_startup_warn(NULL);
         rc = cmd->run(b);
         if (rc == CLI_OK && cmd->work)
             rc = long_work(b);
+        /* A write to stdout or stderr that failed (closed, a closed pipe
+         * with SIGPIPE ignored, a full disk) fails the run, and its
+         * output goes: a file next to lost output is not what was asked
+         * for. */
+        if (rc == CLI_OK && cli_streams_failed()) {
+            remove_output(b->output);
+            rc = cli_streams_fail(b->cmd);
+        }
     }
     free(b);
     return rc;

@@ -5,11 +5,17 @@
  * the signal handlers, the progress bar and the interrupted-or-failed
  * ending, written here once:
  *   success              -v: "wrote OUTPUT: N bytes in T s", exit 0;
- *   SIGINT or SIGTERM    "tsbrdf: CMD: interrupted", exit 1 (also when
+ *   a signal (signals.h) "tsbrdf: CMD: interrupted", CLI_FAIL, and main()
+ *                        then ends the process by that signal (also when
  *                        the library failed for another reason after the
  *                        signal came);
+ *   stdout or stderr     a write to either failed (closed, EPIPE): the
+ *   failed               work is cancelled, "tsbrdf: CMD: cannot write to
+ *                        standard output" if stderr works, exit 1; a run
+ *                        that finished first has its OUTPUT removed;
  *   any other failure    the command's failed(), else "tsbrdf: CMD:
- *                        OUTPUT: status: detail", exit 1. */
+ *                        OUTPUT: status: detail", exit 1.
+ * Before the work, OpenMP's threads are made (threads.h). */
 #ifndef TSB_CLI_DRIVER_H
 #define TSB_CLI_DRIVER_H
 
@@ -26,5 +32,9 @@ int cli_model(cli_base *b, tsb_path path, tsb_model *model);
  * CLI_FAIL after the message. The driver calls it before work(); a
  * command whose work is many library calls (bench) calls it itself. */
 int cli_work_start(cli_base *b);
+
+/* The ending of a run whose stdout or stderr failed: the message if one
+ * is possible; CLI_FAIL. */
+int cli_streams_fail(const char *cmd);
 
 #endif

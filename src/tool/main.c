@@ -4,6 +4,8 @@
 #include "cli.h"
 
 #include "driver.h"
+#include "signals.h"
+#include "startup.h"
 
 #include <tsbrdf.h>
 
@@ -120,21 +122,35 @@ static int dispatch(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
-    /* Past a file-size limit (ulimit -f) a write should fail with EFBIG,
-     * which the writers clean up after like a full disk; SIGXFSZ's default
-     * would kill us and leave the temporary behind. */
-    signal(SIGXFSZ, SIG_IGN);
-    int rc = dispatch(argc, argv);
-    const char *name =
-        argc > 1 && find_command(argv[1]) ? argv[1] : NULL;
+    int rc;
+    const char *name;
+
+    /* Descriptors 0-2 open and OMP_NUM_THREADS checked (startup.h):
+     * already done before libgomp's constructor where .preinit_array
+     * exists, else now. */
+    if (cli_startup() != 0) {
+        /* Nothing can be printed reliably: a standard descriptor is
+         * closed and /dev/null cannot take its place. */
+        return CLI_FAIL;
+    }
+    cli_signals_startup();
+    rc = dispatch(argc, argv);
+    name = argc > 1 && find_command(argv[1]) ? argv[1] : NULL;
 
     /* Data that did not reach stdout (a full disk, a closed pipe) is a
-     * failure even if the command itself succeeded. */
+     * failure even if the command itself succeeded; so is a diagnostic
+     * that could not be written (no message is then possible). */
     if (fflush(stdout) != 0 || ferror(stdout)) {
-        cli_error(name, "cannot write to standard output: %s",
-                  strerror(errno));
+        if (rc == CLI_OK)
+            cli_error(name, "cannot write to standard output: %s",
+                      strerror(errno));
         if (rc == CLI_OK)
             rc = CLI_FAIL;
     }
+    if (ferror(stderr) && rc == CLI_OK)
+        rc = CLI_FAIL;
+    /* A signal during the work: everything is cleaned up, and the process
+     * ends by that signal, as its default action would have (128 + N). */
+    cli_signals_reraise();
     return rc;
 }

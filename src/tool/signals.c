@@ -3,34 +3,72 @@
 
 #include <signal.h>
 #include <stddef.h>
+#include <stdio.h>
+#include <string.h>
 
 static volatile sig_atomic_t got_signal = 0;
 
-static void on_signal(int sig)
+/* Every catchable signal whose default action ends the process. SIGKILL
+ * and SIGSTOP cannot be caught; SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT,
+ * SIGTRAP and SIGSYS mean the program itself went wrong and keep their
+ * default (a core to look at). */
+static const int caught[] = {
+    SIGHUP,  SIGINT,  SIGQUIT,   SIGPIPE, SIGTERM, SIGUSR1,
+    SIGUSR2, SIGALRM, SIGVTALRM, SIGPROF, SIGXCPU, SIGXFSZ,
+};
+#define CAUGHT_COUNT (sizeof caught / sizeof caught[0])
+
+static unsigned char ignored_at_start[CAUGHT_COUNT];
+static int started = 0;
+
+static void on_signal(int sig, siginfo_t *info, void *context)
 {
+    (void)context;
+    /* The kernel's SIGXFSZ (a write past the file-size limit) is not a
+     * request to stop: that write fails with EFBIG, and the run with it. */
+    if (sig == SIGXFSZ && info && info->si_code > 0)
+        return;
     got_signal = sig;
 }
 
-static int install(int sig)
+void cli_signals_startup(void)
 {
-    struct sigaction sa, old;
+    size_t i;
 
-    if (sigaction(sig, NULL, &old) != 0)
-        return -1;
-    if (old.sa_handler == SIG_IGN)
-        return 0;
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    /* No SA_RESTART: a blocking call returns EINTR rather than carry on,
-     * and the work stops at the next progress call either way. */
-    sa.sa_flags = 0;
-    return sigaction(sig, &sa, NULL);
+    if (started)
+        return;
+    started = 1;
+    for (i = 0; i < CAUGHT_COUNT; i++) {
+        struct sigaction old;
+        ignored_at_start[i] = sigaction(caught[i], NULL, &old) == 0 &&
+                              old.sa_handler == SIG_IGN;
+    }
+    /* Past a file-size limit (ulimit -f) a write should fail with EFBIG,
+     * which the writers clean up after like a full disk; SIGXFSZ's
+     * default would kill us and leave the temporary behind. */
+    signal(SIGXFSZ, SIG_IGN);
 }
 
 int cli_signals_install(void)
 {
-    if (install(SIGINT) != 0 || install(SIGTERM) != 0)
-        return -1;
+    size_t i;
+
+    cli_signals_startup();
+    for (i = 0; i < CAUGHT_COUNT; i++) {
+        struct sigaction sa;
+
+        if (ignored_at_start[i])
+            continue;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_sigaction = on_signal;
+        /* All of them blocked while one is handled; no SA_RESTART: a
+         * blocking call returns EINTR rather than carry on, and the work
+         * stops at the next progress call either way. */
+        sigfillset(&sa.sa_mask);
+        sa.sa_flags = SA_SIGINFO;
+        if (sigaction(caught[i], &sa, NULL) != 0)
+            return -1;
+    }
     return 0;
 }
 
@@ -39,9 +77,35 @@ int cli_interrupted(void)
     return got_signal;
 }
 
+int cli_streams_failed(void)
+{
+    /* stderr is unbuffered: its error flag is set by the write that
+     * failed. stdout is flushed to find out. */
+    int out = fflush(stdout) != 0 || ferror(stdout);
+    return out || ferror(stderr);
+}
+
 int cli_progress_cancel(void *user, double fraction)
 {
     (void)user;
     (void)fraction;
-    return got_signal != 0;
+    return got_signal != 0 || ferror(stderr) || ferror(stdout);
+}
+
+void cli_signals_reraise(void)
+{
+    int sig = got_signal;
+    sigset_t set;
+
+    if (!sig)
+        return;
+    fflush(stdout);
+    signal(sig, SIG_DFL);
+    sigemptyset(&set);
+    sigaddset(&set, sig);
+    sigprocmask(SIG_UNBLOCK, &set, NULL);
+    raise(sig);
+    /* A SIGXFSZ or SIGPIPE that is blocked by the parent cannot be: the
+     * mask was cleared above. Whatever else stops the raise, exit 1. */
+    signal(sig, SIG_DFL);
 }

@@ -2,6 +2,7 @@
 #include "bench.h"
 
 #include "args.h"
+#include "driver.h"
 #include "numbers.h"
 #include "options.h"
 #include "signals.h"
@@ -176,10 +177,12 @@ void bench_put_row(bench *b, const char *task, const char *setting,
 int bench_failed(const bench *b, const char *what, tsb_status st,
                  const tsb_diag *diag)
 {
-    if (st == TSB_ERR_CANCELLED || cli_interrupted()) {
+    if (cli_interrupted()) {
         cli_error(b->cmd, "interrupted");
         return CLI_FAIL;
     }
+    if (st == TSB_ERR_CANCELLED) /* by a failed write to stdout, stderr */
+        return cli_streams_fail(b->cmd);
     return cli_status(b->cmd, what, st, diag);
 }
 

@@ -33,6 +33,10 @@ typedef struct run_opts {
     const char *input;       /* standard input, NULL: empty             */
     const char *tmpdir;      /* TMPDIR for the program, NULL: inherited */
     const char *stdout_path; /* stdout to this file instead of a pipe   */
+    int close_fds;           /* bit n set: descriptor n (0-2) closed in
+                                the program, as 'n<&-' in a shell      */
+    int sigpipe_ignored;     /* 1: the program starts with SIGPIPE
+                                ignored (else at its default)          */
 } run_opts;
 
 typedef struct run_result {
@@ -66,11 +70,14 @@ static inline void child_exec(char *const argv[], const run_opts *o,
         setenv("TMPDIR", o->tmpdir, 1);
     /* Whatever the test runner ignored or blocked, the program starts as
      * it would from a terminal. */
-    signal(SIGPIPE, SIG_DFL);
+    signal(SIGPIPE, o && o->sigpipe_ignored ? SIG_IGN : SIG_DFL);
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, NULL);
+    for (int fd = 0; o && fd <= 2; fd++)
+        if (o->close_fds & (1 << fd))
+            close(fd);
     execvp(argv[0], argv); /* the path searched only for a wrapper */
     _exit(127);
 }
@@ -225,7 +232,7 @@ static inline void run_free(run_result *r)
 #define RUN(r, ...) run_v((r), NULL, ARGS(__VA_ARGS__))
 #define RUN_IN(r, text, ...)                                                 \
     do {                                                                     \
-        run_opts o_ = {(text), NULL, NULL};                                  \
+        run_opts o_ = {(text), NULL, NULL, 0, 0};                                  \
         run_v((r), &o_, ARGS(__VA_ARGS__));                                  \
     } while (0)
 

@@ -5,6 +5,7 @@
 #include <stddef.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 static volatile sig_atomic_t got_signal = 0;
 
@@ -25,8 +26,11 @@ static void on_signal(int sig, siginfo_t *info, void *context)
 {
     (void)context;
     /* The kernel's SIGXFSZ (a write past the file-size limit) is not a
-     * request to stop: that write fails with EFBIG, and the run with it. */
-    if (sig == SIGXFSZ && info && info->si_code > 0)
+     * request to stop: that write fails with EFBIG, and the run with it.
+     * Linux sends it as from the process itself (SI_USER, our pid). */
+    if (sig == SIGXFSZ && info &&
+        (info->si_code > 0 ||
+         (info->si_code == SI_USER && info->si_pid == getpid())))
         return;
     got_signal = sig;
 }

@@ -692,7 +692,7 @@ static void test_eval_runtime_errors(void **state)
     run_free(&r);
     /* Data that cannot be written is a failure. */
     {
-        run_opts o = {NULL, NULL, "/dev/full"};
+        run_opts o = {NULL, NULL, "/dev/full", 0, 0};
         run_v(&r, &o, ARGS("eval", "45", "45", "0"));
         assert_int_equal(r.status, 1);
         assert_diagnostics(r.err);
@@ -1014,7 +1014,7 @@ static void test_materials(void **state)
 static void test_bench_runs_and_cleans(void **state)
 {
     fixture *f = *state;
-    run_opts o = {NULL, f->dir, NULL};
+    run_opts o = {NULL, f->dir, NULL, 0, 0};
     run_result r;
 
     run_v(&r, &o,

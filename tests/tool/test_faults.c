@@ -1,9 +1,18 @@
 /* test_faults.c - the program under interrupts, disk faults and size limits,
  * from the outside (cli_run.h):
- *   - SIGINT and SIGTERM in the middle of bake, lobes, slice and bench
- *     --plot, with and without an existing output: exit status 1,
- *     "interrupted", no temporary left, an existing file byte for byte as
- *     it was, no partial new file;
+ *   - every catchable terminating signal (SIGHUP, SIGINT, SIGQUIT,
+ *     SIGPIPE, SIGTERM, SIGUSR1, SIGUSR2, SIGALRM, SIGVTALRM, SIGPROF,
+ *     SIGXCPU, SIGXFSZ) in the middle of bake, lobes, slice and bench
+ *     --plot, with and without an existing output: "interrupted", the
+ *     process ended by that signal (128 + N), no temporary left, an
+ *     existing file byte for byte as it was, no partial new file; a
+ *     signal ignored at the start stays ignored; a reader of stderr that
+ *     goes away (SIGPIPE, or EPIPE with SIGPIPE ignored);
+ *   - closed descriptors 0, 1, 2 (2>&-, >&-, 0<&-): a run that cannot
+ *     write its progress or output fails with status 1 and leaves
+ *     nothing; with -q it succeeds;
+ *   - threads that cannot be created (RLIMIT_AS, 32 stacks of 16 MiB):
+ *     never libgomp's own exit, no temporary left;
  *   - a full disk (a 4 MiB tmpfs), a file-size limit (RLIMIT_FSIZE), a
  *     read-only file system, a path under a regular file, and /dev/full as
  *     the output: exit status 1, a message that says why, nothing left,
@@ -297,10 +306,33 @@ static void make_existing(const char *cmd, const char *path)
     run_free(&r);
 }
 
+/* Every catchable signal whose default action ends the process: each
+ * must remove what the run made and end it by the same signal. */
+static const int end_signals[] = {
+    SIGHUP,  SIGINT,  SIGQUIT,   SIGPIPE, SIGTERM, SIGUSR1,
+    SIGUSR2, SIGALRM, SIGVTALRM, SIGPROF, SIGXCPU, SIGXFSZ,
+};
+#define END_SIGNALS (int)(sizeof end_signals / sizeof end_signals[0])
+
+/* The status of a run ended by sig, with what it wrote on stderr. */
+static void assert_ended_by(const run_result *r, int sig, const char *needle)
+{
+    if (r->status != 128 + sig) {
+        print_error("exit status %d, expected %d (signal %d, %s); "
+                    "stderr:\n%s\n", r->status, 128 + sig, sig,
+                    strsignal(sig), r->err);
+        fail();
+    }
+    assert_diagnostics(r->err);
+    assert_contains(r->err, needle);
+}
+
 /* Starts cmd (its arguments write f->out), waits until its temporary is
  * there, so that the handlers are in place and the file half written,
- * sends sig 100 ms later and checks what is left. Every run takes seconds,
- * so it cannot have finished. */
+ * sends sig 100 ms later and checks what is left: the process ended by
+ * sig (128 + sig) after "interrupted", no temporary, an existing file
+ * byte for byte as it was. Every run takes seconds, so it cannot have
+ * finished. */
 static void interrupt_case(fixture *f, const char *cmd,
                            const char *const *args, int sig, int existing)
 {
@@ -310,6 +342,7 @@ static void interrupt_case(fixture *f, const char *cmd,
     child c;
     int seen;
 
+    remove(f->out);
     if (existing) {
         make_existing(cmd, f->out);
         before = digest_of(f->out);
@@ -326,7 +359,8 @@ static void interrupt_case(fixture *f, const char *cmd,
         fail();
     }
     snprintf(needle, sizeof needle, "tsbrdf: %s: interrupted", cmd);
-    assert_failed(&r, 1, needle);
+    assert_ended_by(&r, sig, needle);
+    assert_string_equal(r.out, "");
     assert_int_equal(count_named(f->dir, ".tmp."), 0);
     assert_int_equal(count_entries(f->dir), existing ? 1 : 0);
     if (existing) assert_same_file(f->out, before);
@@ -376,13 +410,113 @@ static void test_slice_sigint_new(void **s) { interrupt_slice(s, SIGINT, 0); }
 static void test_slice_sigterm_existing(void **s) { interrupt_slice(s, SIGTERM, 1); }
 static void test_slice_sigterm_new(void **s) { interrupt_slice(s, SIGTERM, 0); }
 
+/* The other signals, each with an existing target for one command and a
+ * new one for the next (SIGINT and SIGTERM have both above), so every
+ * signal meets both cases and every command all signals. */
+static void signal_sweep(void **state, int which)
+{
+    for (int i = 0; i < END_SIGNALS; i++) {
+        int sig = end_signals[i], existing = (i + which) % 2;
+        if (sig == SIGINT || sig == SIGTERM) continue;
+        if (which == 0) interrupt_bake(state, sig, existing);
+        else if (which == 1) interrupt_lobes(state, sig, existing);
+        else interrupt_slice(state, sig, existing);
+    }
+}
+
+static void test_bake_every_signal(void **s) { signal_sweep(s, 0); }
+static void test_lobes_every_signal(void **s) { signal_sweep(s, 1); }
+static void test_slice_every_signal(void **s) { signal_sweep(s, 2); }
+
+/* A signal ignored when the program starts (nohup) stays ignored: the
+ * run goes on to its complete file. */
+static void test_ignored_signal_stays_ignored(void **state)
+{
+    fixture *f = *state;
+    struct sigaction ign, old;
+    run_result r;
+    child c;
+    double *table = NULL;
+
+    memset(&ign, 0, sizeof ign);
+    ign.sa_handler = SIG_IGN;
+    sigemptyset(&ign.sa_mask);
+    assert_int_equal(sigaction(SIGHUP, &ign, &old), 0);
+    c = spawn(ARGS("bake", "--supersample", "2", "-o", f->out), NULL);
+    sigaction(SIGHUP, &old, NULL);
+    assert_true(wait_for_entry(f->dir, ".tmp.", 20.0));
+    kill(c.pid, SIGHUP);
+    collect(&c, NULL, &r);
+    assert_ok(&r);
+    assert_int_equal(tsb_merl_read(f->out, &table, NULL), TSB_OK);
+    tsb_free(table);
+    run_free(&r);
+}
+
+/* SIGPIPE as it comes, 'tsbrdf lobes --progress ... 2>&1 | head -1': the
+ * reader of standard error goes away after the first progress line. With
+ * SIGPIPE at its default the program ends by it, with SIGPIPE ignored
+ * the write fails with EPIPE and the run with status 1; either way no
+ * temporary, and an existing file unchanged. */
+static void closed_pipe_case(fixture *f, int ignored, int existing)
+{
+    char *psi = number_list(90, 0, 1);
+    run_opts o = {NULL, NULL, NULL, 0, ignored};
+    digest before = {-1, 0};
+    char buf[256];
+    run_result r;
+    child c;
+    ssize_t k;
+
+    remove(f->out);
+    if (existing) {
+        make_existing("lobes", f->out);
+        before = digest_of(f->out);
+    }
+    setenv("TSB_PROGRESS_DELAY", "0", 1);
+    c = spawn(ARGS("lobes", "--psi", psi, "--size", "512", "--progress",
+                   "-o", f->out),
+              &o);
+    unsetenv("TSB_PROGRESS_DELAY");
+    do k = read(c.err, buf, sizeof buf);
+    while (k < 0 && errno == EINTR);
+    assert_true(k > 0); /* the first progress line */
+    close(c.err);
+    c.err = -1;
+    collect(&c, NULL, &r);
+    if (ignored) {
+        assert_int_equal(r.status, 1);
+    } else if (r.status != 128 + SIGPIPE) {
+        print_error("status %d, expected %d\n", r.status, 128 + SIGPIPE);
+        fail();
+    }
+    assert_string_equal(r.out, "");
+    assert_int_equal(count_named(f->dir, ".tmp."), 0);
+    assert_int_equal(count_entries(f->dir), existing ? 1 : 0);
+    if (existing) assert_same_file(f->out, before);
+    run_free(&r);
+    free(psi);
+}
+
+static void test_closed_pipe_sigpipe(void **state)
+{
+    closed_pipe_case(*state, 0, 0);
+    closed_pipe_case(*state, 0, 1);
+}
+
+static void test_closed_pipe_sigpipe_ignored(void **state)
+{
+    closed_pipe_case(*state, 1, 1);
+    closed_pipe_case(*state, 1, 0);
+}
+
 /* bench --plot: its private directory (under TMPDIR) is removed and the
  * plot, written only at the end, keeps its old content. */
 static void interrupt_bench(void **state, int sig)
 {
     fixture *f = *state;
     char tmp[640], plot[640];
-    run_opts o = {NULL, tmp, NULL};
+    run_opts o = {NULL, tmp, NULL, 0, 0};
     digest before;
     run_result r;
     child c;
@@ -399,11 +533,7 @@ static void interrupt_bench(void **state, int sig)
     kill(c.pid, sig);
     collect(&c, NULL, &r);
     assert_true(seen);
-    if (r.status != 1) {
-        print_error("bench: status %d, expected 1:\n%s\n", r.status, r.err);
-        fail();
-    }
-    assert_contains(r.err, "tsbrdf: bench: interrupted");
+    assert_ended_by(&r, sig, "tsbrdf: bench: interrupted");
     assert_int_equal(count_entries(tmp), 0);
     assert_int_equal(count_entries(f->dir), 2); /* tmp, plot.svg */
     assert_same_file(plot, before);
@@ -412,6 +542,137 @@ static void interrupt_bench(void **state, int sig)
 
 static void test_bench_sigint(void **s) { interrupt_bench(s, SIGINT); }
 static void test_bench_sigterm(void **s) { interrupt_bench(s, SIGTERM); }
+static void test_bench_sighup(void **s) { interrupt_bench(s, SIGHUP); }
+static void test_bench_sigusr1(void **s) { interrupt_bench(s, SIGUSR1); }
+static void test_bench_sigxcpu(void **s) { interrupt_bench(s, SIGXCPU); }
+
+/* ------------------------------------------------------------------ */
+/* Closed standard descriptors.                                         */
+/* ------------------------------------------------------------------ */
+
+/* 'tsbrdf CMD --progress ... 2>&-' (progress shown at once): the
+ * progress cannot be written, so the run fails, status 1 and silently
+ * (no stderr to say it on), with nothing left; before the fix the
+ * progress lines could land in the output file itself. With -q nothing
+ * is written to stderr, and the run succeeds. */
+static void closed_stderr_case(fixture *f, const char *const *args,
+                               int quiet)
+{
+    run_opts o = {NULL, NULL, NULL, 1 << 2, 0};
+    run_result r;
+
+    remove(f->out);
+    setenv("TSB_PROGRESS_DELAY", "0", 1);
+    run_v(&r, &o, args);
+    unsetenv("TSB_PROGRESS_DELAY");
+    if (quiet) {
+        assert_int_equal(r.status, 0);
+        assert_int_equal(count_entries(f->dir), 1);
+    } else {
+        if (r.status != 1) {
+            print_error("'%s' with stderr closed: status %d, expected 1\n",
+                        args[0], r.status);
+            fail();
+        }
+        assert_int_equal(count_entries(f->dir), 0);
+    }
+    assert_string_equal(r.out, "");
+    assert_string_equal(r.err, "");
+    run_free(&r);
+}
+
+static void test_closed_stderr(void **state)
+{
+    fixture *f = *state;
+    double *table = NULL;
+
+    closed_stderr_case(f, ARGS("bake", "--supersample", "2", "--progress",
+                               "-o", f->out), 0);
+    closed_stderr_case(f, ARGS("lobes", "--size", "64", "--progress", "-o",
+                               f->out), 0);
+    closed_stderr_case(f, ARGS("slice", "--size", "64", "--progress", "-o",
+                               f->out), 0);
+    /* plot has no progress; -v writes to stderr */
+    closed_stderr_case(f, ARGS("plot", "-v", "--figure", "rho", "-o",
+                               f->out), 0);
+    closed_stderr_case(f, ARGS("bake", "-q", "--supersample", "2",
+                               "--progress", "-o", f->out), 1);
+    assert_int_equal(tsb_merl_read(f->out, &table, NULL), TSB_OK);
+    tsb_free(table);
+    closed_stderr_case(f, ARGS("lobes", "-q", "--size", "64", "--progress",
+                               "-o", f->out), 1);
+}
+
+/* eval >&-: its values cannot be written (status 1, said on stderr);
+ * eval 0<&-: standard input cannot be read, said so. */
+static void test_closed_stdout_stdin(void **state)
+{
+    run_opts out_closed = {NULL, NULL, NULL, 1 << 1, 0};
+    run_opts in_closed = {NULL, NULL, NULL, 1 << 0, 0};
+    run_result r;
+    (void)state;
+
+    run_v(&r, &out_closed, ARGS("eval", "10", "20", "30"));
+    assert_failed(&r, 1, "cannot write to standard output");
+    run_free(&r);
+    run_v(&r, &out_closed, ARGS("materials"));
+    assert_failed(&r, 1, "cannot write to standard output");
+    run_free(&r);
+    run_v(&r, &in_closed, ARGS("eval"));
+    assert_failed(&r, 1, "cannot read standard input: Bad file descriptor");
+    run_free(&r);
+}
+
+/* ------------------------------------------------------------------ */
+/* Threads that cannot be created.                                      */
+/* ------------------------------------------------------------------ */
+
+/* (ulimit -v 200000; OMP_STACKSIZE=16M tsbrdf bake --threads 32): 32
+ * stacks of 16 MiB do not fit in 200 MB. libgomp would print its own
+ * "Thread creation failed" and exit, leaving the temporary; the program
+ * instead runs with the threads it can make (-v says how many), or fails
+ * like any other lack of memory. */
+static void thread_limit_case(fixture *f, const char *cmd,
+                              const char *const *args)
+{
+    const limits l = {200000 * (rlim_t)1024, 0, 0};
+    run_result r;
+
+    remove(f->out);
+    setenv("OMP_STACKSIZE", "16M", 1);
+    run_limited(&r, NULL, &l, args);
+    unsetenv("OMP_STACKSIZE");
+    if (strstr(r.err, "libgomp")) {
+        print_error("%s: libgomp's own message:\n%s\n", cmd, r.err);
+        fail();
+    }
+    assert_int_equal(count_named(f->dir, ".tmp."), 0);
+    if (r.status == 0) {
+        assert_contains(r.err, "threads: only ");
+        assert_int_equal(count_entries(f->dir), 1);
+    } else {
+        assert_failed(&r, 1, "out of memory");
+        assert_int_equal(count_entries(f->dir), 0);
+    }
+    run_free(&r);
+}
+
+static void test_thread_creation_fails(void **state)
+{
+    fixture *f = *state;
+    double *table = NULL;
+
+    if (!as_limit()) skip();
+    thread_limit_case(f, "bake",
+                      ARGS("bake", "-v", "--threads", "32", "-o", f->out));
+    if (file_size(f->out) >= 0) {
+        assert_int_equal(tsb_merl_read(f->out, &table, NULL), TSB_OK);
+        tsb_free(table);
+    }
+    thread_limit_case(f, "lobes",
+                      ARGS("lobes", "-v", "--threads", "64", "--size", "64",
+                           "-o", f->out));
+}
 
 /* ------------------------------------------------------------------ */
 /* Disk faults.                                                         */
@@ -476,7 +737,7 @@ static void test_full_disk_bench(void **state)
 {
     fixture *f = *state;
     char plot[700];
-    run_opts o = {NULL, NULL, NULL};
+    run_opts o = {NULL, NULL, NULL, 0, 0};
     digest before;
     run_result r;
 
@@ -975,7 +1236,7 @@ static void test_stdin_line_too_long(void **state)
 {
     const size_t n = (size_t)300 << 20;
     const limits l = {256 * MIB, 0, 0};
-    run_opts o = {NULL, NULL, NULL};
+    run_opts o = {NULL, NULL, NULL, 0, 0};
     run_result r;
     char *line;
 
@@ -1210,8 +1471,20 @@ int main(void)
         T(test_slice_sigint_new),
         T(test_slice_sigterm_existing),
         T(test_slice_sigterm_new),
+        T(test_bake_every_signal),
+        T(test_lobes_every_signal),
+        T(test_slice_every_signal),
+        T(test_ignored_signal_stays_ignored),
+        T(test_closed_pipe_sigpipe),
+        T(test_closed_pipe_sigpipe_ignored),
         T(test_bench_sigint),
         T(test_bench_sigterm),
+        T(test_bench_sighup),
+        T(test_bench_sigusr1),
+        T(test_bench_sigxcpu),
+        T(test_closed_stderr),
+        T(test_closed_stdout_stdin),
+        T(test_thread_creation_fails),
         T(test_full_disk_bake_replace),
         T(test_full_disk_bake_new),
         T(test_full_disk_lobes),
@@ -1231,6 +1504,13 @@ int main(void)
         T(test_peak_memory),
         T(test_peak_memory_compressed),
     };
+    struct rlimit no_core;
     signal(SIGPIPE, SIG_IGN); /* a program that stops reading its input */
+    /* SIGQUIT, SIGXCPU and SIGXFSZ end the program with a core dump: none
+     * is wanted from these runs. */
+    if (getrlimit(RLIMIT_CORE, &no_core) == 0) {
+        no_core.rlim_cur = 0;
+        setrlimit(RLIMIT_CORE, &no_core);
+    }
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

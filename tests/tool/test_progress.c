@@ -127,7 +127,7 @@ static void test_lobes_and_slice_progress_lines(void **state)
 static void test_bench_progress_lines(void **state)
 {
     fixture *f = *state;
-    run_opts o = {NULL, f->dir, NULL};
+    run_opts o = {NULL, f->dir, NULL, 0, 0};
     run_result r;
 
     run_v(&r, &o,

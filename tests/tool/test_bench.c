@@ -334,7 +334,8 @@ static void test_bad_plot_target(void **state)
 }
 
 /* SIGTERM half a second into a full run (which takes tens of seconds):
- * exit 1, "interrupted", no plot, and the temporary directory removed. */
+ * "interrupted", the program ended by SIGTERM (128 + 15), no plot, and
+ * the temporary directory removed. */
 static void test_signal_cleans_up(void **state)
 {
     char sub[700], never[700];
@@ -352,7 +353,7 @@ static void test_signal_cleans_up(void **state)
     nanosleep(&half, NULL);
     assert_int_equal(kill(c.pid, SIGTERM), 0);
     collect(&c, NULL, &r);
-    assert_int_equal(r.status, 1);
+    assert_int_equal(r.status, 128 + SIGTERM);
     assert_diagnostics(r.err);
     assert_contains(r.err, "tsbrdf: bench: interrupted");
     assert_int_equal(count_entries(sub), 0);

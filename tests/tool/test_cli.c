@@ -780,9 +780,10 @@ static void test_bake_file(void **state)
     assert_int_equal(count_entries(group_dir), 1);
 }
 
-/* Sends sig to a slow bake after ~100 ms. If the bake was still running
- * it must stop with status 1 and leave the directory as it was; if it had
- * already finished, the complete table stands. Either way no temporary. */
+/* Sends sig to a slow bake after ~100 ms. The program ends by sig
+ * (128 + sig). If the bake was still running it must leave the directory
+ * as it was; if it had already finished, the complete table stands.
+ * Either way no temporary. */
 static void interrupt_bake(void **state, int sig, int existing)
 {
     fixture *f = *state;
@@ -796,14 +797,17 @@ static void interrupt_bake(void **state, int sig, int existing)
     nanosleep(&pause, NULL);
     kill(c.pid, sig);
     collect(&c, NULL, &r);
-    if (r.status == 0) {
-        assert_int_equal(file_size(f->out), TSB_MERL_FILE_SIZE);
+    assert_int_equal(r.status, 128 + sig);
+    assert_string_equal(r.out, "");
+    if (r.err[0])
+        assert_diagnostics(r.err);
+    if (!strstr(r.err, "interrupted") &&
+        file_size(f->out) == TSB_MERL_FILE_SIZE) {
+        /* The signal came once the table was complete and renamed. */
         assert_int_equal(count_entries(f->dir), 1);
     } else {
-        /* Killed before its handlers were in place (a very loaded
-         * machine): the bake had not begun, so the same must hold. */
-        if (r.status != 128 + sig)
-            assert_failed(&r, 1, "tsbrdf: bake: interrupted");
+        /* Interrupted, or killed before its handlers were in place (a
+         * very loaded machine): the bake had not begun. */
         assert_int_equal(count_entries(f->dir), existing ? 1 : 0);
         if (existing)
             assert_file_is(f->out, "old\n");
@@ -1028,6 +1032,52 @@ static void test_bench_runs_and_cleans(void **state)
     run_free(&r);
 }
 
+/* OMP_NUM_THREADS that is not a thread count: libgomp reads it when it
+ * is loaded, before main(), and would print its own unprefixed "libgomp:
+ * Invalid value ..." (and take 99999999999 as a count). The program
+ * checks it first: one "tsbrdf: OMP_NUM_THREADS: ..." warning, the value
+ * ignored, the run as without it; -q: nothing. Good values say nothing. */
+static void test_omp_num_threads(void **state)
+{
+    static const char *const bad[] = {"abc", "-3", "99999999999", "0",
+                                      "", "4,", "2 x"};
+    static const char *const good[] = {"1", "4", " 2 ", "2,1"};
+    run_result r, ref;
+    char want[256];
+    size_t i;
+    (void)state;
+
+    RUN(&ref, "eval", "30", "20", "10");
+    assert_ok(&ref);
+    for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        setenv("OMP_NUM_THREADS", bad[i], 1);
+        RUN(&r, "eval", "30", "20", "10");
+        assert_int_equal(r.status, 0);
+        assert_string_equal(r.out, ref.out);
+        snprintf(want, sizeof want,
+                 "tsbrdf: OMP_NUM_THREADS: '%s' is not a thread count "
+                 "(1 to 1024, or a comma-separated list of them); "
+                 "ignored\n", bad[i]);
+        assert_string_equal(r.err, want);
+        run_free(&r);
+        RUN(&r, "eval", "-q", "30", "20", "10");
+        assert_ok(&r);
+        run_free(&r);
+        RUN(&r, "--version");
+        assert_ok(&r);
+        run_free(&r);
+    }
+    for (i = 0; i < sizeof good / sizeof good[0]; i++) {
+        setenv("OMP_NUM_THREADS", good[i], 1);
+        RUN(&r, "eval", "30", "20", "10");
+        assert_ok(&r);
+        assert_string_equal(r.out, ref.out);
+        run_free(&r);
+    }
+    unsetenv("OMP_NUM_THREADS");
+    run_free(&ref);
+}
+
 #define T(name) cmocka_unit_test_setup_teardown(name, setup, teardown)
 
 int main(void)
@@ -1072,6 +1122,7 @@ int main(void)
         T(test_lookup_bad_files),
         T(test_materials),
         T(test_bench_runs_and_cleans),
+        T(test_omp_num_threads),
     };
     signal(SIGPIPE, SIG_IGN); /* a program that stops reading its input */
     return cmocka_run_group_tests(tests, group_setup, group_teardown);

@@ -421,11 +421,12 @@ static void interrupt_with_progress(void **state, const char *const *args,
     kill(c.pid, SIGINT);
     collect(&c, NULL, &r);
     snprintf(message, sizeof message, "tsbrdf: %s: interrupted\n", cmd);
-    if (r.status == 0) {
+    /* The program ends by the signal (128 + SIGINT) either way. */
+    assert_int_equal(r.status, 128 + SIGINT);
+    if (!strstr(r.err, message)) {
         /* It had finished, file renamed, before the signal came. */
         assert_int_equal(count_entries(f->dir), 1);
     } else {
-        assert_int_equal(r.status, 1);
         assert_string_equal(r.out, "");
         if (r.err[0])
             assert_diagnostics(r.err);

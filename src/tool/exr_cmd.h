@@ -14,7 +14,8 @@
 /* The paragraph of both helps about the file and signals. */
 #define CLI_EXR_FILE_HELP                                                    \
     "The file is written to a temporary beside FILE.exr and renamed over\n"  \
-    "it at the end: on any failure, or on SIGINT or SIGTERM, no partial\n"   \
+    "it at the end: on any failure, or on SIGINT, SIGTERM or another\n"     \
+    "signal that ends a process, no partial\n"                              \
     "file and no temporary is left, and a FILE.exr that existed is\n"        \
     "unchanged. The layout is formats/exr-lobes.md. On success nothing is\n"\
     "printed but the progress bar, on standard error when it is a terminal\n"\
@@ -31,9 +32,12 @@
 #define CLI_EXR_EXIT_STATUS                                                  \
     "  0  FILE.exr holds the complete file\n"                                \
     "  1  the file could not be written (its directory missing or not\n"     \
-    "     writable, disk full, ...), or the run was interrupted by SIGINT\n" \
-    "     or SIGTERM ('tsbrdf: CMD: interrupted')\n"                         \
-    "  2  a usage error: an unknown or bad option or value, -o missing"
+    "     writable, disk full, ...), or standard error or output could not\n"\
+    "     be written (no file is left then)\n"                              \
+    "  2  a usage error: an unknown or bad option or value, -o missing\n"    \
+    "  On SIGINT, SIGTERM or another signal that ends a process, once the\n"\
+    "  temporary is removed, tsbrdf ends by that same signal (status 128+N\n"\
+    "  in a shell; 'tsbrdf: CMD: interrupted')"
 
 /* The options struct of both commands. */
 typedef struct cli_exr_opts {

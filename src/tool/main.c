@@ -61,11 +61,15 @@ static void print_usage(FILE *out)
           "also\n"
           "elsewhere, as lines).\n\n"
           "Exit status:\n"
-          "  0 success, 1 a runtime failure (a file, malformed input, an "
-          "interrupt),\n"
-          "  2 a usage error. Diagnostics go to standard error, each line "
-          "starting\n"
-          "  'tsbrdf: '; data goes to standard output.\n",
+          "  0 success, 1 a runtime failure (a file, malformed input, "
+          "standard\n"
+          "  output or error not writable), 2 a usage error; a signal "
+          "during bake,\n"
+          "  lobes, slice or bench ends tsbrdf by that signal (128+N) once "
+          "its\n"
+          "  temporary is removed. Diagnostics go to standard error, each "
+          "line\n"
+          "  starting 'tsbrdf: '; data goes to standard output.\n",
           out);
 }
 

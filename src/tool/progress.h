@@ -59,7 +59,7 @@ typedef struct cli_progress {
 void cli_progress_begin(cli_progress *p, const char *cmd);
 
 /* A tsb_progress_fn (user: a cli_progress): shows the fraction, and asks
- * the library to cancel once SIGINT or SIGTERM arrived
+ * the library to cancel once a signal arrived (signals.h)
  * (cli_progress_cancel, signals.c). */
 int cli_progress_report(void *user, double fraction);
 

@@ -12,7 +12,7 @@
  *   albedo          the quadrature per sample count vs a converged one;
  *   effects-*       the bake and lobes with one effect off vs all on.
  * It is a benchmark, not a test: nothing is checked. Files go to a private
- * directory under $TMPDIR, removed at the end, also after SIGINT/SIGTERM. */
+ * directory under $TMPDIR, removed at the end, also after a signal. */
 #include "bench.h"
 #include "cli.h"
 
@@ -125,17 +125,20 @@ static const cli_help help = {
     "                all-on image\n"
     "The G, rho, lookup and albedo loops run on one thread; bakes and lobes\n"
     "use OpenMP's default threads. A default run takes about half a minute\n"
-    "on two cores (the albedo reference alone about 20 s); SIGINT or\n"
-    "SIGTERM stop it at the next check (an albedo call is not\n"
+    "on two cores (the albedo reference alone about 20 s); SIGINT,\n"
+    "SIGTERM or another signal that ends a process stops it at the next\n"
+    "check (an albedo call is not\n"
     "interrupted) and remove the temporary directory, made with mkdtemp\n"
     "under $TMPDIR (else /tmp). The progress bar (standard error a\n"
     "terminal, or --progress) counts the rows; within a bake or a lobes\n"
     "write it follows the library, elsewhere it moves when a row is done\n"
     "(the albedo reference is one long step).",
     "  0  the table was printed (and the plot written)\n"
-    "  1  memory, the temporary directory, a write or the plot failed, or\n"
-    "     it was interrupted by SIGINT or SIGTERM\n"
-    "  2  a usage error: an unknown or bad option, an argument",
+    "  1  memory, the temporary directory, a write or the plot failed\n"
+    "  2  a usage error: an unknown or bad option, an argument\n"
+    "  On SIGINT, SIGTERM or another signal that ends a process, once the\n"
+    "  directory is removed, tsbrdf ends by that same signal (status 128+N\n"
+    "  in a shell; 'tsbrdf: bench: interrupted')",
     CLI_VERBOSE_MATERIAL("bench") ";\n"
     "then the temporary directory, the sizes and counts\n"
     "of the run, and at the end its time"};

@@ -63,7 +63,7 @@
 
 typedef struct fixture {
     char dir[512];  /* a fresh directory for the run's files          */
-    char out[600];  /* dir/out                                        */
+    char out[600];  /* dir/out.binary                                    */
     char mnt[600];  /* dir/mnt while a tmpfs is mounted there, else "" */
 } fixture;
 
@@ -72,7 +72,7 @@ static int setup(void **state)
     fixture *f = calloc(1, sizeof *f);
     if (!f) return -1;
     make_temp_dir(f->dir, sizeof f->dir, "test-faults");
-    snprintf(f->out, sizeof f->out, "%s/out", f->dir);
+    snprintf(f->out, sizeof f->out, "%s/out.binary", f->dir);
     *state = f;
     return 0;
 }
@@ -297,7 +297,7 @@ static void make_existing(const char *cmd, const char *path)
 {
     run_result r;
     if (strcmp(cmd, "bake") == 0)
-        RUN(&r, "bake", "-o", path, "--c", "5");
+        RUN(&r, "bake", "--format", "merl", "-o", path, "--c", "5");
     else if (strcmp(cmd, "lobes") == 0)
         RUN(&r, "lobes", "-o", path, "--size", "8", "--psi", "30");
     else
@@ -715,7 +715,7 @@ static void full_disk(void **state, const char *cmd, int replace)
     before = free_blocks(f->mnt);
     if (strcmp(cmd, "bake") == 0)
         fault_case(f->mnt, old, &no_limits, target, "No space left on device",
-                   ARGS("bake", "-o", target));
+                   ARGS("bake", "--format", "merl", "-o", target));
     else if (strcmp(cmd, "lobes") == 0)
         fault_case(f->mnt, old, &no_limits, target, "No space left on device",
                    ARGS("lobes", "-o", target, "--size", "1024"));
@@ -765,7 +765,7 @@ static void test_file_size_limit(void **state)
 
     make_existing("bake", f->out);
     fault_case(f->dir, f->out, &l, f->out, "File too large",
-               ARGS("bake", "-o", f->out));
+               ARGS("bake", "--format", "merl", "-o", f->out));
     remove(f->out);
     make_existing("lobes", f->out);
     fault_case(f->dir, f->out, &l, f->out, "File too large",
@@ -786,7 +786,7 @@ static void test_file_size_limit_default_sigxfsz(void **state)
 
     make_existing("bake", f->out);
     fault_case(f->dir, f->out, &l, f->out, "File too large",
-               ARGS("bake", "-o", f->out));
+               ARGS("bake", "--format", "merl", "-o", f->out));
     remove(f->out);
     fault_case(f->dir, NULL, &l, f->out, "File too large",
                ARGS("lobes", "-o", f->out, "--size", "1024"));
@@ -808,7 +808,7 @@ static void test_read_only_filesystem(void **state)
                            "size=4m"), 0);
 #endif
     fault_case(f->mnt, old, &no_limits, old, "Read-only file system",
-               ARGS("bake", "-o", old));
+               ARGS("bake", "--format", "merl", "-o", old));
     fault_case(f->mnt, old, &no_limits, target, "Read-only file system",
                ARGS("lobes", "-o", target));
     fault_case(f->mnt, old, &no_limits, target, "Read-only file system",
@@ -824,7 +824,7 @@ static void test_path_under_a_file(void **state)
     write_text(f->out, "a regular file\n");
     snprintf(target, sizeof target, "%s/x", f->out);
     fault_case(f->dir, f->out, &no_limits, target, "Not a directory",
-               ARGS("bake", "-o", target));
+               ARGS("bake", "--format", "merl", "-o", target));
     fault_case(f->dir, f->out, &no_limits, target, "Not a directory",
                ARGS("lobes", "-o", target));
     fault_case(f->dir, f->out, &no_limits, target, "Not a directory",
@@ -858,7 +858,7 @@ static void test_dev_full(void **state)
         skip();
     }
     rdev = st.st_rdev;
-    dev_full_case("not a regular file", ARGS("bake", "-o", "/dev/full"));
+    dev_full_case("not a regular file", ARGS("bake", "--format", "merl", "-o", "/dev/full"));
     dev_full_case("not a regular file", ARGS("lobes", "-o", "/dev/full"));
     dev_full_case("not a regular file", ARGS("slice", "-o", "/dev/full"));
     dev_full_case("not a regular file",
@@ -1388,7 +1388,7 @@ static void test_peak_memory(void **state)
     psi = number_list(90, 0, 1);
     snprintf(table, sizeof table, "%s/table.binary", f->dir);
     snprintf(lobes, sizeof lobes, "%s/lobes.exr", f->dir);
-    memory_case(f, "bake", table, ARGS("bake", "-o", table));
+    memory_case(f, "bake", table, ARGS("bake", "--format", "merl", "-o", table));
     assert_int_equal(file_size(table), -1);
     memory_case(f, "lobes, 90 psi, 256, float, none", lobes,
                 ARGS("lobes", "-o", lobes, "--psi", psi, "--size", "256"));

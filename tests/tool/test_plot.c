@@ -388,6 +388,40 @@ static double engine(const expect *x, double psi, double th, double ph)
     }
 }
 
+/* A curve clipped at the top of its axis: every point drawn is a sample
+ * mapped through the axes, in order, or lies on one horizontal border a
+ * little above the frame (outside the clip path's 6 units, within 100):
+ * no sample inside the frame is lost and no coordinate is long. */
+static void check_clipped(const svg_doc *d, const curve *c)
+{
+    size_t j = 0, k;
+    double border = NAN;
+
+    for (k = 0; k < c->n; k++) {
+        double want_y;
+        if (!isfinite(c->value[k]))
+            continue;
+        want_y = to_pixel(d->yt, d->yl, d->nyt, c->value[k]);
+        while (j < c->np && fabs(c->py[j] - want_y) > PX_TOL &&
+               c->py[j] < d->fy - 6.0) {
+            if (isnan(border))
+                border = c->py[j];
+            assert_close(c->py[j], border, 0, PX_TOL);
+            assert_true(border > d->fy - 100.0);
+            j++;
+        }
+        if (want_y < d->fy - 6.0 && (j == c->np ||
+                                     fabs(c->px[j] - to_pixel(d->xt, d->xl, d->nxt, c->theta[k])) > PX_TOL))
+            continue; /* a sample far above the frame: left out */
+        assert_true(j < c->np);
+        assert_close(c->px[j], to_pixel(d->xt, d->xl, d->nxt, c->theta[k]), 0, PX_TOL);
+        assert_close(c->py[j], want_y, 0, PX_TOL);
+        j++;
+    }
+    for (; j < c->np; j++)
+        assert_true(c->py[j] < d->fy - 6.0 && c->py[j] > d->fy - 100.0);
+}
+
 /* Every curve of the file against the library and against its axes:
  *  - its title is a legend text and names psi (and phi);
  *  - <desc> holds theta = -90, -89.5, ..., 90 (0 .. 90 with phi), and at
@@ -411,7 +445,13 @@ static void check_curves(const svg_doc *d, const expect *x, int want)
         first = phi < 0 ? -90.0 : 0.0;
         count = phi < 0 ? 361 : 181;
         assert_int_equal(c->n, count);
-        assert_int_equal(c->np, count);
+        /* Clipped above the axis: the drawn points are the samples in
+         * the band around the frame plus, where the line crosses its top
+         * border, a point on that border (check_clipped). */
+        if (c->np != count) {
+            check_clipped(d, c);
+            continue;
+        }
         for (k = 0; k < count; k++) {
             double th = first + 0.5 * (double)k, want_v;
             assert_true(c->theta[k] == th);
@@ -678,6 +718,94 @@ static void test_divergent_samples(void **state)
     free_svg(&d);
 }
 
+/* Every number of every points="..." in the file is finite and short
+ * (a coordinate of the 980 x 640 page, printed %.2f, near it). */
+static void check_points_short(const char *raw)
+{
+    const char *p = raw;
+    while ((p = strstr(p, " points=\"")) != NULL) {
+        const char *end;
+        p += strlen(" points=\"");
+        end = strchr(p, '"');
+        assert_non_null(end);
+        while (p < end) {
+            char *e;
+            double v;
+            size_t len = strcspn(p, ", \"");
+            if (len == 0) {
+                p++;
+                continue;
+            }
+            if (len > 8) {
+                print_error("coordinate '%.*s' is long\n", (int)(len > 60 ? 60 : len), p);
+                fail();
+            }
+            v = strtod(p, &e);
+            assert_true(e == p + len && isfinite(v));
+            assert_true(v > -200.0 && v < 1200.0);
+            p += len;
+        }
+    }
+}
+
+/* --ymax from far below to DBL_MAX: each either a usage error saying
+ * what is wrong, or a valid SVG with short coordinates and y tick labels
+ * that are distinct, increasing, from 0 to about ymax. */
+static void test_ymax_range(void **state)
+{
+    static const struct {
+        const char *ymax;
+        int status;
+    } cases[] = {{"1e-320", 2}, {"1e-308", 2}, {"9.9e-301", 2},
+                 {"1e-300", 0}, {"1e-100", 0}, {"1e-12", 0},
+                 {"1e-3", 0},   {"1", 0},      {"1e6", 0},
+                 {"1e300", 0},  {"1.7976931348623157e308", 0}};
+    static const char *const figs[] = {"rho", "ratio"};
+    char path[700];
+    size_t i, f;
+    (void)state;
+
+    path_in_dir(path, sizeof path, "ymax.svg");
+    for (f = 0; f < 2; f++) {
+        for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+            run_result r;
+            svg_doc d;
+            int k;
+            double top = strtod(cases[i].ymax, NULL);
+            RUN(&r, "plot", "--figure", figs[f], "--psi", "10,75", "--ymax",
+                cases[i].ymax, "-o", path);
+            if (cases[i].status == 2) {
+                assert_failed(&r, 2, "tsbrdf: plot: --ymax: ");
+                assert_contains(r.err, "is below 1e-300");
+                run_free(&r);
+                continue;
+            }
+            assert_ok(&r);
+            run_free(&r);
+            read_svg(path, &d);
+            check_points_short(d.raw);
+            assert_true(d.nyl >= 2);
+            assert_true(d.yl[0] == 0.0);
+            for (k = 1; k < d.nyl; k++)
+                assert_true(d.yl[k] > d.yl[k - 1]);
+            assert_true(d.yl[d.nyl - 1] <= top * (1 + 1e-12));
+            assert_true(d.yl[d.nyl - 1] >= top * 0.5);
+            free_svg(&d);
+        }
+    }
+    /* Values all below 1e-300 (a subnormal specular level), no --ymax:
+     * the axis is 1e-300 tall, labelled 0, 2e-301, ... */
+    plot_ok(ARGS("plot", "--figure", "rho", "--diffuse", "0", "--specular",
+                 "1e-310", "-o", path));
+    {
+        svg_doc d;
+        read_svg(path, &d);
+        check_points_short(d.raw);
+        assert_true(d.yl[d.nyl - 1] == 1e-300 && d.yl[1] == 2e-301);
+        free_svg(&d);
+    }
+}
+
 /* ------------------------------------------------------------------ */
 /* Failures.                                                           */
 /* ------------------------------------------------------------------ */
@@ -800,6 +928,7 @@ int main(void)
         cmocka_unit_test(test_out_of_plane),
         cmocka_unit_test(test_rho_channel_path_ymax),
         cmocka_unit_test(test_divergent_samples),
+        cmocka_unit_test(test_ymax_range),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_existing_file_kept),
         cmocka_unit_test(test_help),

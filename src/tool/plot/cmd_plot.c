@@ -90,8 +90,9 @@ static const cli_opt plot_options[] = {
              "its figures (default), or 'vector', the closed form"},
     {.name = "--ymax", .type = CLI_REAL, .arg = "Y", .lo = CLI_POSITIVE,
      .field = offsetof(plot_job, ymax),
-     .help = "the top of the y axis, Y > 0; curves are clipped\n"
-             "there (default: from the data)"},
+     .help = "the top of the y axis, Y >= 1e-300 (the narrowest\n"
+             "axis drawn); curves are clipped there (default:\n"
+             "from the data)"},
     CLI_OPT_END};
 
 static const cli_help help = {
@@ -131,7 +132,7 @@ static const cli_help help = {
     "     finite value at all (ratio with the reference rho(psi; psi, 0) = 0)\n"
     "  2  a usage error: an unknown or bad option or value, -o or --figure\n"
     "     missing, an angle out of range or given twice, more than "
-    TSB_XSTR(MAX_CURVES) " curves",
+    TSB_XSTR(MAX_CURVES) " curves,\n     --ymax below 1e-300",
     CLI_VERBOSE_MATERIAL("plot")};
 
 /* The value plotted at (psi; theta, phi). */
@@ -390,6 +391,11 @@ static int run(cli_base *b)
     if (job->npsi * (job->nphi ? job->nphi : 1) > MAX_CURVES)
         return cli_usage(cmd, "%d psi times %d phi is more than %d curves",
                          job->npsi, job->nphi, MAX_CURVES);
+    /* A narrower axis would need ticks finer than a normal double (or
+     * its labels hundreds of digits): refused before any work. */
+    if (job->ymax > 0.0 && !(job->ymax >= SVG_MIN_SPAN))
+        return cli_usage(cmd, "--ymax: %g is below 1e-300, the narrowest y "
+                         "axis the plot draws", job->ymax);
     rc = cli_model(b, job->path == 0 ? TSB_PATH_PAPER : TSB_PATH_VECTOR,
                    &job->model);
     if (rc != CLI_OK)

@@ -4,6 +4,7 @@
 #include "io.h"
 
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -147,6 +148,8 @@ int svg_plot_set_range(svg_plot *p, svg_axis which, double lo, double hi)
 
     if (!drawable(a, lo) || !drawable(a, hi) || !(lo < hi))
         return -1;
+    if (a->scale == SVG_LINEAR && !(hi / 2.0 - lo / 2.0 >= SVG_MIN_SPAN / 2.0))
+        return -1;
     a->fixed = 1;
     a->lo = lo;
     a->hi = hi;
@@ -169,7 +172,8 @@ int svg_plot_set_step(svg_plot *p, svg_axis which, double step)
 {
     axis *a = &p->ax[which == SVG_Y];
 
-    if (a->scale != SVG_LINEAR || !isfinite(step) || !(step > 0.0))
+    if (a->scale != SVG_LINEAR || !isfinite(step) ||
+        !(step >= SVG_MIN_SPAN / 10.0))
         return -1;
     a->step = step;
     return 0;
@@ -276,11 +280,24 @@ int svg_plot_add_vline(svg_plot *p, double x, const char *label)
 /* Ranges and ticks.                                                   */
 /* ------------------------------------------------------------------ */
 
-/* 1, 2 or 5 times a power of ten, near raw. */
+/* 1, 2 or 5 times a power of ten, near raw (at least SVG_MIN_SPAN / 10,
+ * so that a step is a normal double and its multiples print exactly). */
 static double nice_step(double raw)
 {
-    double e = pow(10.0, floor(log10(raw))), f = raw / e;
+    double e, f;
+    if (!(raw >= SVG_MIN_SPAN / 10.0))
+        raw = SVG_MIN_SPAN / 10.0;
+    if (!isfinite(raw))
+        raw = DBL_MAX / 10.0;
+    e = pow(10.0, floor(log10(raw)));
+    f = raw / e;
     return (f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0) * e;
+}
+
+/* (hi - lo) / 5 without overflow at +-DBL_MAX. */
+static double fifth(double lo, double hi)
+{
+    return hi / 5.0 - lo / 5.0;
 }
 
 /* The range of one axis: fixed, else from the drawable data and lines. */
@@ -337,24 +354,60 @@ static void find_range(const svg_plot *p, svg_axis which, double *lo,
             mn -= d;
             mx += d;
         }
-        step = a->step > 0.0 ? a->step : nice_step((mx - mn) / 5.0);
+        /* Values all within SVG_MIN_SPAN of each other (subnormal, say):
+         * the axis spans SVG_MIN_SPAN from the smallest. */
+        if (!(mx - mn >= SVG_MIN_SPAN))
+            mx = mn + SVG_MIN_SPAN;
+        step = a->step > 0.0 ? a->step : nice_step(fifth(mn, mx));
         *lo = floor(mn / step) * step;
         *hi = ceil(mx / step) * step;
+        /* Whole steps beyond +-DBL_MAX: the axis ends at DBL_MAX. */
+        if (!isfinite(*lo))
+            *lo = -DBL_MAX;
+        if (!isfinite(*hi))
+            *hi = DBL_MAX;
     }
 }
 
-/* Position of v along an axis from lo to hi, in [0, 1] inside. */
+/* How far outside the axis a position may go, in axis lengths: far
+ * beyond the plot area (a line clipped there leaves it at the same place
+ * as the exact one, to about 1e-6 pixel) yet a short number. */
+#define FRAC_LIMIT 1e6
+
+/* Position of v along an axis from lo to hi, in [0, 1] inside, limited to
+ * [-FRAC_LIMIT, FRAC_LIMIT] (a value far outside a tiny range would be
+ * infinite, or have hundreds of digits). Halves: no overflow at DBL_MAX. */
 static double frac(const axis *a, double lo, double hi, double v)
 {
+    double t;
     if (a->scale == SVG_LOG)
-        return (log10(v) - log10(lo)) / (log10(hi) - log10(lo));
-    return (v - lo) / (hi - lo);
+        t = (log10(v) - log10(lo)) / (log10(hi) - log10(lo));
+    else
+        t = (v / 2.0 - lo / 2.0) / (hi / 2.0 - lo / 2.0);
+    if (!(t > -FRAC_LIMIT)) /* NaN too: out of the way */
+        return -FRAC_LIMIT;
+    return t < FRAC_LIMIT ? t : FRAC_LIMIT;
 }
 
 typedef struct frame {
     const svg_plot *p;
     double lo[2], hi[2];
+    int digits; /* significant digits of the tick labels being drawn */
 } frame;
+
+/* Lines are clipped this far outside the plot area (in user units): out
+ * of the clip path's rectangle (6 beyond the area), so a part of a line
+ * that runs along this border is never seen. */
+#define CLIP_BAND 20.0
+#define BAND_L (AREA_L - CLIP_BAND)
+#define BAND_R (AREA_R + CLIP_BAND)
+#define BAND_T (AREA_T - CLIP_BAND)
+#define BAND_B (AREA_B + CLIP_BAND)
+
+static double clamp_band(double v, double lo, double hi)
+{
+    return v < lo ? lo : v > hi ? hi : v;
+}
 
 static double px(const frame *f, double x)
 {
@@ -399,7 +452,7 @@ static void put_text(FILE *out, double x, double y, const char *attrs,
 /* A tick label: 10^k on a log axis (plain for 0.01 to 1000), %g on a
  * linear one. */
 static void put_tick_label(FILE *out, const axis *a, double v, double x,
-                           double y, const char *anchor)
+                           double y, const char *anchor, int digits)
 {
     fprintf(out, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"%s\" "
                  "font-size=\"12\">", x, y, anchor);
@@ -410,7 +463,9 @@ static void put_tick_label(FILE *out, const axis *a, double v, double x,
         else
             fprintf(out, "10<tspan dy=\"-5\" font-size=\"9\">%d</tspan>", k);
     } else {
-        fprintf(out, "%g", fabs(v) < 1e-12 * (fabs(v) + 1.0) ? 0.0 : v);
+        /* v is a whole multiple of the step (0 exactly at 0), printed
+         * with the digits that tell neighbours apart: 1e-300, 2e-300. */
+        fprintf(out, "%.*g", digits, v);
     }
     fputs("</text>\n", out);
 }
@@ -440,17 +495,19 @@ static void put_tick(FILE *out, const frame *f, svg_axis which, double v,
     if (!labelled)
         return;
     if (which == SVG_X)
-        put_tick_label(out, a, v, t, AREA_B + 22.0, "middle");
+        put_tick_label(out, a, v, t, AREA_B + 22.0, "middle", f->digits);
     else
-        put_tick_label(out, a, v, AREA_L - 10.0, t + 4.0, "end");
+        put_tick_label(out, a, v, AREA_L - 10.0, t + 4.0, "end", f->digits);
 }
 
 /* Ticks, grid and tick labels of one axis: on a log axis every decade
  * (labelled every few when there are more than 12) with minor ticks at
  * 2..9 while there are at most 6; on a linear one about 5 nice steps. */
-static void put_axis_ticks(FILE *out, const frame *f, svg_axis which)
+static void put_axis_ticks(FILE *out, frame *f, svg_axis which)
 {
     double lo = f->lo[which], hi = f->hi[which];
+
+    f->digits = 6;
 
     if (f->p->ax[which].scale == SVG_LOG) {
         int k0 = (int)ceil(log10(lo) - 1e-9), k1 = (int)floor(log10(hi) + 1e-9);
@@ -467,8 +524,13 @@ static void put_axis_ticks(FILE *out, const frame *f, svg_axis which)
         }
     } else {
         double step = f->p->ax[which].step > 0.0 ? f->p->ax[which].step
-                                                  : nice_step((hi - lo) / 5.0);
+                                                  : nice_step(fifth(lo, hi));
         long i, n0 = (long)ceil(lo / step - 1e-9), n1 = (long)floor(hi / step + 1e-9);
+        /* Enough digits that neighbouring labels differ (1000001 after
+         * 1000000 needs 7); at least %g's 6. */
+        int need = (int)ceil(log10(fmax(fabs(lo), fabs(hi)) / step)) + 1;
+        if (need > f->digits)
+            f->digits = need < 17 ? need : 17;
         for (i = n0; i <= n1; i++)
             put_tick(out, f, which, (double)i * step, 1, 1);
     }
@@ -553,6 +615,63 @@ static int marked(const frame *f, size_t j)
     return f->p->marker_every > 0 && j % f->p->marker_every == 0;
 }
 
+/* A polyline clipped to the band around the plot area, one axis after the
+ * other: a point outside is left out, and where a segment crosses a border
+ * of the band the crossing is a point, so the line is the exact one inside
+ * the band and runs along its (unseen) border outside. Every coordinate
+ * printed is then a short number, however far a value is off the axis. */
+typedef struct clipper {
+    int axis;               /* 0: clips x, 1: y                    */
+    double lo, hi;          /* the band along that axis            */
+    int have;               /* a previous point                    */
+    double x, y;            /* it                                  */
+    struct clipper *next;   /* the next stage; NULL: print         */
+    FILE *out;
+} clipper;
+
+static void clip_point(clipper *c, double x, double y);
+
+static void clip_emit(clipper *c, double x, double y)
+{
+    if (c->next)
+        clip_point(c->next, x, y);
+    else
+        fprintf(c->out, "%.2f,%.2f ", x, y);
+}
+
+static void clip_point(clipper *c, double x, double y)
+{
+    const double u = c->axis ? y : x;
+
+    if (c->have) {
+        const double pu = c->axis ? c->y : c->x;
+        const double b[2] = {u > pu ? c->lo : c->hi, u > pu ? c->hi : c->lo};
+        int i;
+        for (i = 0; i < 2; i++) {
+            if ((pu - b[i]) * (u - b[i]) < 0.0) {
+                double t = (b[i] - pu) / (u - pu);
+                double cx = c->x + t * (x - c->x), cy = c->y + t * (y - c->y);
+                if (c->axis)
+                    cy = b[i];
+                else
+                    cx = b[i];
+                clip_emit(c, cx, cy);
+            }
+        }
+    }
+    if (u >= c->lo && u <= c->hi)
+        clip_emit(c, x, y);
+    c->have = 1;
+    c->x = x;
+    c->y = y;
+}
+
+/* Whether a marker at (x, y) could show: in the band. */
+static int in_band(double x, double y)
+{
+    return x >= BAND_L && x <= BAND_R && y >= BAND_T && y <= BAND_B;
+}
+
 /* Every series: its polyline (with its name and exact points when asked
  * for), then its markers. */
 static void put_series(FILE *out, const frame *f, box *placed,
@@ -564,10 +683,14 @@ static void put_series(FILE *out, const frame *f, box *placed,
           out);
     for (i = 0; i < f->p->ns; i++) {
         const series *s = &f->p->s[i];
+        clipper cx = {0, BAND_L, BAND_R, 0, 0.0, 0.0, NULL, NULL};
+        clipper cy = {1, BAND_T, BAND_B, 0, 0.0, 0.0, NULL, NULL};
+        cx.out = out;
+        cy.next = &cx;
         fprintf(out, "<polyline stroke=\"%s\" points=\"", palette[i % PALETTE]);
         for (j = 0; j < s->n; j++)
             if (point_ok(f, s, j))
-                fprintf(out, "%.2f,%.2f ", px(f, s->x[j]), py(f, s->y[j]));
+                clip_point(&cy, px(f, s->x[j]), py(f, s->y[j]));
         if (!f->p->exact) {
             fputs("\"/>\n", out);
             continue;
@@ -583,7 +706,8 @@ static void put_series(FILE *out, const frame *f, box *placed,
     for (i = 0; i < f->p->ns; i++) {
         const series *s = &f->p->s[i];
         for (j = 0; j < s->n; j++)
-            if (point_ok(f, s, j) && marked(f, j))
+            if (point_ok(f, s, j) && marked(f, j) &&
+                in_band(px(f, s->x[j]), py(f, s->y[j])))
                 put_marker(out, (int)(i % SHAPES), palette[i % PALETTE],
                            px(f, s->x[j]), py(f, s->y[j]));
     }
@@ -609,12 +733,14 @@ static void put_reflines(FILE *out, const frame *f)
         if (r->axis == SVG_Y)
             fprintf(out, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" "
                          "stroke-dasharray=\"%s\"/>\n",
-                    AREA_L, py(f, r->value), AREA_R, py(f, r->value),
+                    AREA_L, clamp_band(py(f, r->value), BAND_T, BAND_B), AREA_R,
+                    clamp_band(py(f, r->value), BAND_T, BAND_B),
                     dashes[i % DASHES]);
         else
             fprintf(out, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" "
                          "stroke-dasharray=\"%s\"/>\n",
-                    px(f, r->value), AREA_T, px(f, r->value), AREA_B,
+                    clamp_band(px(f, r->value), BAND_L, BAND_R), AREA_T,
+                    clamp_band(px(f, r->value), BAND_L, BAND_R), AREA_B,
                     dashes[i % DASHES]);
     }
     fputs("</g>\n", out);

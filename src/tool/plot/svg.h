@@ -28,6 +28,12 @@ typedef enum svg_scale {
 
 typedef enum svg_axis { SVG_X = 0, SVG_Y = 1 } svg_axis;
 
+/* The narrowest range a linear axis spans (hi - lo), so that its tick
+ * step, a tenth of it or more, is a normal double whose multiples print
+ * as short distinct labels (1e-300, 2e-300, ...). A fixed range narrower
+ * than this is refused; an automatic one is widened to it. */
+#define SVG_MIN_SPAN 1e-300
+
 typedef struct svg_plot svg_plot;
 
 /* A new, empty plot, or NULL when memory is short. Any text may be NULL
@@ -39,7 +45,8 @@ svg_plot *svg_plot_begin(const char *title, const char *x_label,
 /* Fixes the range of one axis (lo < hi, both > 0 on a log axis) instead of
  * the automatic one, which spans every drawable point and reference line
  * (widened to whole decades on a log axis, to whole ticks on a linear
- * one). Points outside are clipped. Returns 0, or -1 for a bad range. */
+ * one). Points outside are clipped. Returns 0, or -1 for a bad range
+ * (on a linear axis, one narrower than SVG_MIN_SPAN). */
 int svg_plot_set_range(svg_plot *p, svg_axis axis, double lo, double hi);
 
 /* Makes the automatic range of a linear axis reach v too (a plot that

@@ -41,7 +41,8 @@ static const cli_help help = {
     "  0  every triple was printed\n"
     "  1  a malformed line on standard input; a value with no finite limit\n"
     "     (masking off at a grazing direction); --ratio with PSI >= 90 or\n"
-    "     with every term off; standard output not writable\n"
+    "     with a reference rho(PSI; PSI, 0) of 0; standard output not\n"
+    "     writable\n"
     "  2  a usage error: an unknown or bad option, a bad angle on the "
     "command\n"
     "     line, or a number of angles other than 0 or 3",
@@ -58,6 +59,17 @@ static int eval_one(void *p, const double a[3], long line)
     if (st != TSB_OK) {
         char where[160];
         cli_triple_where(where, sizeof where, a, line);
+        /* The library says TSB_ERR_DIVERGENT both when rho itself has no
+         * finite value (masking off, grazing) and when the reference
+         * rho(PSI; PSI, 0) is 0: rho alone tells them apart. */
+        if (e->ratio && st == TSB_ERR_DIVERGENT &&
+            tsb_eval_deg(&e->model, a[0], a[1], a[2], rgb) == TSB_OK) {
+            cli_error(e->base.cmd,
+                      "%s: eq. 23 has no value: the reference rho(PSI; PSI, "
+                      "0) is 0 (no diffuse and no specular term)",
+                      where);
+            return CLI_FAIL;
+        }
         cli_error(e->base.cmd, "%s: %s%s", where, tsb_strerror(st),
                   e->ratio && st == TSB_ERR_RANGE
                       ? " (the ratio of eq. 23 needs PSI < 90)"

@@ -4,12 +4,14 @@
  * parses, the human table names its references, --plot writes well-formed
  * XML with one <polyline> and one legend text per task that has errors,
  * and nothing is left in $TMPDIR. Runs --quick (about a second a run). */
+#define _DEFAULT_SOURCE /* mknod, makedev */
 #include "cli_run.h"
 #include "tsb_files.h"
 
 #include <ctype.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/sysmacros.h>
 #include <time.h>
 
 static char dir[512], tmp[600], svg[600];
@@ -333,6 +335,41 @@ static void test_bad_plot_target(void **state)
     run_free(&r);
 }
 
+/* Standard output a full device (a /dev/full-like node the test makes,
+ * never /dev/full itself): exit 1 and exactly one message, naming ENOSPC,
+ * not a second one with whatever errno the end of the run left. */
+static void test_full_stdout(void **state)
+{
+    char node[700], sub[700];
+    run_opts o;
+    run_result r;
+    const char *nl;
+    (void)state;
+    snprintf(node, sizeof node, "%s/full", dir);
+    snprintf(sub, sizeof sub, "%s/full-tmp", dir);
+    if (mknod(node, S_IFCHR | 0666, makedev(1, 7)) != 0) {
+        print_message("[  SKIP    ] mknod refused (%s): needs root\n",
+                      strerror(errno));
+        return;
+    }
+    assert_int_equal(mkdir(sub, 0700), 0);
+    memset(&o, 0, sizeof o);
+    o.tmpdir = sub;
+    o.stdout_path = node;
+    run_v(&r, &o, ARGS("bench", "--quick", "--repeat", "1", "-q"));
+    assert_int_equal(r.status, 1);
+    assert_diagnostics(r.err);
+    nl = strchr(r.err, '\n');
+    assert_non_null(nl);
+    assert_true(nl[1] == '\0'); /* one line */
+    assert_string_equal(r.err, "tsbrdf: bench: cannot write to standard "
+                               "output: No space left on device\n");
+    run_free(&r);
+    assert_int_equal(count_entries(sub), 0);
+    rmdir(sub);
+    unlink(node);
+}
+
 /* SIGTERM half a second into a full run (which takes tens of seconds):
  * exit 1, "interrupted", no plot, and the temporary directory removed. */
 static void test_signal_cleans_up(void **state)
@@ -415,6 +452,7 @@ int main(void)
         cmocka_unit_test(test_nothing_left),
         cmocka_unit_test(test_bad_plot_target),
         cmocka_unit_test(test_signal_cleans_up),
+        cmocka_unit_test(test_full_stdout),
         cmocka_unit_test(test_help),
     };
     return cmocka_run_group_tests(tests, group_setup, group_teardown);

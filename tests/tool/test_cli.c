@@ -690,6 +690,18 @@ static void test_eval_runtime_errors(void **state)
     assert_failed(&r, 1, "tsbrdf: eval: at (95, 30, 0): ");
     assert_contains(r.err, "PSI < 90");
     run_free(&r);
+    /* A zero reference is not masking at a grazing angle, and the
+     * message says which it is. */
+    RUN(&r, "eval", "--ratio", "--diffuse", "0", "--specular", "0", "45",
+        "10", "0");
+    assert_failed(&r, 1, "tsbrdf: eval: at (45, 10, 0): eq. 23 has no value: "
+                         "the reference rho(PSI; PSI, 0) is 0");
+    assert_true(strstr(r.err, "masking") == NULL);
+    run_free(&r);
+    RUN(&r, "eval", "--ratio", "--effects", "diffuse", "45", "90", "0");
+    assert_failed(&r, 1, "tsbrdf: eval: at (45, 90, 0): ");
+    assert_contains(r.err, "masking is off at a grazing angle");
+    run_free(&r);
     /* Data that cannot be written is a failure. */
     {
         run_opts o = {NULL, NULL, "/dev/full"};

@@ -71,6 +71,7 @@ typedef struct bench {
     double *times;    /* plan->repeat timings      */
     bench_row *rows;
     size_t nrows, printed;
+    int out_errno;    /* errno of the first failed write to stdout, 0 */
     int bins_used;    /* merl-binmean bins with a mean > 0 */
     const char *tmp_base;
     cli_progress *progress;  /* by rows: rows_done of rows_total        */
@@ -97,6 +98,10 @@ void bench_err_add(err_acc *e, double value, long double ref);
 void bench_set_errors(bench_row *r, const err_acc *e);
 void bench_advance(bench *b, int n);
 void bench_flush_rows(bench *b);
+
+/* fflush(stdout), keeping in b->out_errno the errno of the first flush
+ * that failed (the run goes on; it fails at the end with one message). */
+void bench_flush_stdout(bench *b);
 void bench_put_row(bench *b, const char *task, const char *setting,
                    double seconds, long long bytes, const err_acc *e);
 int bench_failed(const bench *b, const char *what, tsb_status st,

@@ -154,7 +154,15 @@ void bench_flush_rows(bench *b)
             printf("%-18s %-13s %10s %10s %11s %11s\n", r->task, r->setting,
                    sec, bytes, mx, rms);
     }
-    fflush(stdout);
+    bench_flush_stdout(b);
+}
+
+void bench_flush_stdout(bench *b)
+{
+    /* The errno of the write that failed, kept: by the end of the run it
+     * is long overwritten, and the message must name this one. */
+    if (fflush(stdout) != 0 && b->out_errno == 0)
+        b->out_errno = errno ? errno : EIO;
 }
 
 /* Adds and prints a row of seconds, bytes and errors (e may be NULL). */

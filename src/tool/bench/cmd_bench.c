@@ -231,7 +231,7 @@ static int run(bench *b, const char *material)
         printf("%-18s %-13s %10s %10s %11s %11s\n", "task", "setting",
                "seconds", "bytes", "max_rel_err", "rms_rel_err");
     }
-    fflush(stdout);
+    bench_flush_stdout(b);
     if ((rc = task_paths(b, pairs, 0)) != CLI_OK ||
         (rc = task_paths(b, pairs, 1)) != CLI_OK ||
         (rc = task_merl(b, wi, wo)) != CLI_OK ||
@@ -245,10 +245,18 @@ static int run(bench *b, const char *material)
         put_references(b);
     if (p->plot)
         rc = write_plot(b, material);
-    if (rc == CLI_OK && (fflush(stdout) != 0 || ferror(stdout))) {
-        cli_error(b->cmd, "standard output: %s", strerror(errno));
+    bench_flush_stdout(b);
+    if (rc == CLI_OK && (b->out_errno != 0 || ferror(stdout))) {
+        /* One message, with the errno of the write that failed; the
+         * error flag is cleared (the failed flush dropped what it held)
+         * so that the program's last check of stdout does not say it a
+         * second time with whatever errno is left by then. */
+        cli_error(b->cmd, "cannot write to standard output: %s",
+                  strerror(b->out_errno ? b->out_errno : EIO));
         rc = CLI_FAIL;
     }
+    if (b->out_errno != 0)
+        clearerr(stdout);
 done:
     free(pairs);
     free(wo);

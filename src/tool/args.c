@@ -120,7 +120,7 @@ int cli_parse(cli_base *b, int argc, char **argv)
         if (options_done || word[0] != '-' || word[1] == '\0' ||
             is_number(word)) {
             if (b->nwords == b->self->words || b->nwords == CLI_MAX_WORDS)
-                return cli_usage(cmd, "unexpected argument '%s'", word);
+                return cli_usage(cmd, "unexpected argument '%s'", CLI_Q(word));
             b->words[b->nwords++] = word;
             continue;
         }
@@ -137,10 +137,14 @@ int cli_parse(cli_base *b, int argc, char **argv)
         len = eq ? (size_t)(eq - word) : strlen(word);
         o = find(b, word, len);
         if (!o)
-            return cli_usage(cmd, "unknown option '%.*s'", (int)len, word);
+        {
+            char name[CLI_QUOTE_SIZE * 2];
+            snprintf(name, sizeof name, "%.*s", (int)len, word);
+            return cli_usage(cmd, "unknown option '%s'", CLI_Q(name));
+        }
         if (!o->arg && eq)
             return cli_usage(cmd, "%s takes no value (got '%s')", o->name,
-                             word);
+                             CLI_Q(word));
         if (o->arg) {
             if (eq)
                 value = eq + 1;
@@ -173,7 +177,7 @@ int cli_choice(const char *cmd, const char *what, const char *text,
             strncat(list, ", ", sizeof list - strlen(list) - 1);
         strncat(list, names[i], sizeof list - strlen(list) - 1);
     }
-    cli_error(cmd, "%s: '%s' is not one of %s", what, text, list);
+    cli_error(cmd, "%s: '%s' is not one of %s", what, CLI_Q(text), list);
     return -1;
 }
 

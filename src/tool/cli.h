@@ -126,6 +126,22 @@ void cli_help_print(const cli_command *cmd, FILE *out);
  * NULL). Every diagnostic of the program goes through here (diag.c). */
 void cli_error(const char *cmd, const char *fmt, ...) CLI_PRINTF(2, 3);
 
+/* User text in a message: at most CLI_QUOTE_CUT bytes of it, then "..."
+ * (CLI_QUOTE_SIZE holds that), with control characters, ', \ and bytes
+ * that are not printable UTF-8 escaped (\n, \t, \\, \xHH), so that every
+ * message is one line starting "tsbrdf: " and stays short. Every message
+ * that quotes what the user gave ('%s' of a word, a value, a name) passes
+ * it through here; returns buf. cli_verror escapes whatever else is left
+ * and cuts a message at CLI_MESSAGE_MAX bytes. */
+#define CLI_QUOTE_CUT 64
+#define CLI_QUOTE_SIZE (CLI_QUOTE_CUT + 4)
+#define CLI_MESSAGE_MAX 1000
+const char *cli_quote(const char *text, char *buf, size_t size);
+
+/* cli_quote() into a buffer of the enclosing block: an argument of a
+ * message, cli_error(cmd, "unknown option '%s'", CLI_Q(word)). */
+#define CLI_Q(text) cli_quote((text), (char[CLI_QUOTE_SIZE]){0}, CLI_QUOTE_SIZE)
+
 /* cli_error() for a va_list (cli_detail() prints through it too). */
 void cli_verror(const char *cmd, const char *fmt, va_list ap);
 

@@ -57,7 +57,7 @@ static int parse_size(const char *cmd, const char *what, const char *text,
     if (!x)
         return cli_int(cmd, what, text, 1, TSB_EXR_MAX_SIZE, width) != 0 ? -1 : 0;
     if (x == text || x[1] == '\0' || strchr(x + 1, 'x')) {
-        cli_error(cmd, "%s: '%s' is not W or WxH", what, text);
+        cli_error(cmd, "%s: '%s' is not W or WxH", what, CLI_Q(text));
         return -1;
     }
     w = malloc((size_t)(x - text) + 1);

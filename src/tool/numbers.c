@@ -26,17 +26,17 @@ int cli_double(const char *cmd, const char *what, const char *text,
     errno = 0;
     v = strtod(text, &end);
     if (end == text || *end != '\0' || starts_blank(text)) {
-        cli_error(cmd, "%s: '%s' is not a number", what, text);
+        cli_error(cmd, "%s: '%s' is not a number", what, CLI_Q(text));
         return -1;
     }
     /* ERANGE with a finite result is an underflow: the nearest double is
      * the right reading of "1e-400". An overflow returns HUGE_VAL. */
     if (!isfinite(v)) {
-        cli_error(cmd, "%s: '%s' is not a finite number", what, text);
+        cli_error(cmd, "%s: '%s' is not a finite number", what, CLI_Q(text));
         return -1;
     }
     if ((bound == CLI_NONNEG && v < 0) || (bound == CLI_POSITIVE && v <= 0)) {
-        cli_error(cmd, "%s: %s is out of range (must be %s)", what, text,
+        cli_error(cmd, "%s: %s is out of range (must be %s)", what, CLI_Q(text),
                   bound == CLI_NONNEG ? ">= 0" : "> 0");
         return -1;
     }
@@ -54,7 +54,7 @@ int cli_int(const char *cmd, const char *what, const char *text, long lo,
     errno = 0;
     v = strtol(text, &end, 10);
     if (end == text || *end != '\0' || starts_blank(text)) {
-        cli_error(cmd, "%s: '%s' is not an integer", what, text);
+        cli_error(cmd, "%s: '%s' is not an integer", what, CLI_Q(text));
         return -1;
     }
     if (errno == ERANGE || v < lo || v > hi) {
@@ -85,14 +85,14 @@ static int split_list(const char *cmd, const char *what, const char *text,
         if (comma)
             *comma = '\0';
         if (*p == '\0') {
-            cli_error(cmd, "%s: '%s' has an empty item", what, text);
+            cli_error(cmd, "%s: '%s' has an empty item", what, CLI_Q(text));
             return -1;
         }
         if (n == max) {
             /* quote the list only while it is short: a list of 10^5
              * values should not come back as a 1 MB message */
             if (strlen(text) <= 60)
-                cli_error(cmd, "%s: '%s' has more than %d values", what, text, max);
+                cli_error(cmd, "%s: '%s' has more than %d values", what, CLI_Q(text), max);
             else
                 cli_error(cmd, "%s: the list has more than %d values", what, max);
             return -1;
@@ -121,7 +121,7 @@ int cli_double_rgb(const char *cmd, const char *what, const char *text,
         cli_error(cmd,
                   "%s: '%s' has 2 values (give one for all channels, or "
                   "three: R,G,B)",
-                  what, text);
+                  what, CLI_Q(text));
         rc = -1;
     }
     for (i = 0; rc == 0 && i < n; i++)

@@ -75,7 +75,7 @@ static void unknown_preset(const char *cmd, const char *name)
             strncat(list, ", ", sizeof list - strlen(list) - 1);
         strncat(list, tsb_preset_at(i)->name, sizeof list - strlen(list) - 1);
     }
-    cli_error(cmd, "--material: unknown material '%s' (known: %s)", name,
+    cli_error(cmd, "--material: unknown material '%s' (known: %s)", CLI_Q(name),
               list);
 }
 
@@ -88,8 +88,8 @@ static int take_preset(void *opts, const char *cmd, const cli_opt *o,
     /* It is the base whatever its position, so a second one could only
      * be a mistake. */
     if (m->preset) {
-        cli_error(cmd, "--material given twice ('%s' and '%s')", m->preset,
-                  value);
+        cli_error(cmd, "--material given twice ('%s' and '%s')", CLI_Q(m->preset),
+                  CLI_Q(value));
         return -1;
     }
     if (!tsb_preset_find(value)) {
@@ -130,7 +130,7 @@ static int take_effects(void *opts, const char *cmd, const cli_opt *o,
         cli_error(cmd,
                   "--effects: '%s' is not a list of fresnel, masking, "
                   "diffuse (each at most once) or 'none'",
-                  value);
+                  CLI_Q(value));
         return -1;
     }
     m->has_effects = 1;

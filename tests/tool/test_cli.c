@@ -681,6 +681,114 @@ static void test_eval_paths_agree(void **state)
     }
 }
 
+/* Each line of err starts "tsbrdf: ", is shorter than 300 bytes and holds
+ * no control character nor byte outside printable UTF-8 (the escapes of
+ * diag.c's cli_quote stand for them). */
+static void assert_short_lines(const char *err)
+{
+    const char *line = err;
+    assert_diagnostics(err);
+    while (*line) {
+        const char *nl = strchr(line, '\n'), *p;
+        assert_non_null(nl);
+        if (nl - line >= 300) {
+            print_error("a message of %d bytes: %.120s...\n", (int)(nl - line), line);
+            fail();
+        }
+        for (p = line; p < nl; p++)
+            assert_true((unsigned char)*p >= 0x20 && *p != 0x7f &&
+                        (unsigned char)*p != 0xff && (unsigned char)*p != 0xfe);
+        line = nl + 1;
+    }
+}
+
+/* User text in a message is escaped and cut: a newline, an escape
+ * sequence, bytes that are not UTF-8 and a 130 KB word, each as an
+ * option value, an option name, a command, a material, an effect list,
+ * an angle, a file to read and a file to write. */
+static void test_messages_quote_user_text(void **state)
+{
+    fixture *f = *state;
+    static const size_t big_len = 130000; /* under the kernel's 128 KiB
+                                             limit of one argument */
+    char *big = malloc(big_len + 1), *opt = malloc(big_len + 3);
+    char out[1000];
+    const char *texts[4];
+    size_t i;
+
+    assert_non_null(big);
+    assert_non_null(opt);
+    memset(big, 'a', big_len);
+    big[big_len] = '\0';
+    texts[0] = "x\ny";
+    texts[1] = "\x1b[31mred";
+    texts[2] = "\xff\xfe\xc3(";
+    texts[3] = big;
+    for (i = 0; i < 4; i++) {
+        const char *t = texts[i];
+        run_result r;
+        snprintf(opt, big_len + 3, "--%s", t);
+        snprintf(out, sizeof out, "%s/%.200s/x.binary", f->dir, t);
+#define QUOTED(want, ...)                                                  \
+        do {                                                                 \
+            RUN(&r, __VA_ARGS__);                                            \
+            assert_int_equal(r.status, want);                                \
+            assert_short_lines(r.err);                                       \
+            run_free(&r);                                                    \
+        } while (0)
+        QUOTED(2, "bake", "--c", t);
+        QUOTED(2, "bake", "--threads", t);
+        QUOTED(2, "bake", "--n", t, "-o", out);
+        QUOTED(2, "bake", opt);
+        QUOTED(2, t);
+        QUOTED(2, "eval", "--material", t);
+        QUOTED(2, "eval", "--effects", t);
+        QUOTED(2, "eval", "1", "2", t);
+        QUOTED(2, "eval", "1", "2", "3", t);
+        QUOTED(2, "plot", "--figure", t, "-o", out);
+        QUOTED(1, "info", t);
+        QUOTED(1, "lookup", t, "1", "2", "3");
+        QUOTED(1, "bake", "-o", i == 3 ? t : out);
+#undef QUOTED
+    }
+    {
+        run_result r;
+        RUN(&r, "eval", "--c", "x\ny");
+        assert_failed(&r, 2, "tsbrdf: eval: --c: 'x\\ny' is not a number\n");
+        run_free(&r);
+        RUN(&r, "eval", "--c", big);
+        assert_failed(&r, 2, "--c: 'aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa...' "
+                             "is not a number\n");
+        run_free(&r);
+    }
+    free(big);
+    free(opt);
+}
+
+/* A file that is not there or not readable: the reason the system gives,
+ * not "input/output error" before it. */
+static void test_file_errors_say_why(void **state)
+{
+    fixture *f = *state;
+    char missing[700];
+    run_result r;
+
+    snprintf(missing, sizeof missing, "%s/missing.binary", f->dir);
+    RUN(&r, "lookup", missing, "45", "45", "0");
+    assert_failed(&r, 1, ": cannot open '");
+    assert_contains(r.err, "': No such file or directory\n");
+    assert_true(strstr(r.err, "input/output error") == NULL);
+    run_free(&r);
+    RUN(&r, "info", missing);
+    assert_failed(&r, 1, "No such file or directory");
+    assert_true(strstr(r.err, "input/output error") == NULL);
+    run_free(&r);
+    RUN(&r, "bake", "-o", "/nonexistent-dir/x.binary");
+    assert_failed(&r, 1, "No such file or directory");
+    assert_true(strstr(r.err, "input/output error") == NULL);
+    run_free(&r);
+}
+
 static void test_eval_runtime_errors(void **state)
 {
     run_result r;
@@ -1061,6 +1169,8 @@ int main(void)
         T(test_bad_names),
         T(test_bad_bench_options),
         T(test_eval_ratio_specular_is_one),
+        T(test_messages_quote_user_text),
+        T(test_file_errors_say_why),
         T(test_eval_below_horizon),
         T(test_eval_format),
         T(test_eval_angle_count),

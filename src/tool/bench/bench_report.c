@@ -207,7 +207,7 @@ int bench_plot_target_ok(const char *cmd, const char *path)
     int ok;
 
     if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
-        cli_error(cmd, "--plot: cannot replace '%s': %s", path,
+        cli_error(cmd, "--plot: cannot replace '%s': %s", CLI_Q(path),
                   S_ISDIR(st.st_mode) ? strerror(EISDIR)
                                       : "not a regular file");
         return 0;
@@ -232,7 +232,7 @@ int bench_plot_target_ok(const char *cmd, const char *path)
     ok = stat(dir, &st) == 0 && S_ISDIR(st.st_mode) &&
          access(dir, W_OK | X_OK) == 0;
     if (!ok)
-        cli_error(cmd, "--plot: cannot write in '%s': %s", dir,
+        cli_error(cmd, "--plot: cannot write in '%s': %s", CLI_Q(dir),
                   strerror(errno ? errno : ENOTDIR));
     free(dir);
     return ok;

@@ -224,7 +224,7 @@ int bench_make_dir(bench *b)
     }
     snprintf(b->dir, len, "%s/tsbrdf-bench.XXXXXX", base);
     if (!mkdtemp(b->dir)) {
-        cli_error(b->cmd, "cannot create a directory in '%s': %s", base,
+        cli_error(b->cmd, "cannot create a directory in '%s': %s", CLI_Q(base),
                   strerror(errno));
         free(b->dir);
         b->dir = NULL;
@@ -244,7 +244,7 @@ int bench_remove_dir(bench *b)
     remove(b->merl_path);
     remove(b->lobes_path);
     if (rmdir(b->dir) != 0) {
-        cli_error(b->cmd, "cannot remove '%s': %s", b->dir, strerror(errno));
+        cli_error(b->cmd, "cannot remove '%s': %s", CLI_Q(b->dir), strerror(errno));
         rc = CLI_FAIL;
     }
     free(b->dir);

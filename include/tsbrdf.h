@@ -29,7 +29,10 @@
  *     paper's adjustable constant is g = s / rho_d (eq. 13), channel by
  *     channel. The normalized form k_s F G D_n / (4 cos psi cos th), with
  *     D_n = D / Z and Z = tsb_facet_norm(c), is the same model with
- *     s = k_s / (4 Z); k_s <= 1 with fresnel off keeps the albedo <= 1.
+ *     s = k_s / (4 Z); with fresnel off, k_s <= 1 keeps the facet term's
+ *     albedo <= 1 at normal incidence and, with masking on, at every psi
+ *     (checked for c from 0.001 to 100); with masking off it grows
+ *     toward grazing (1.7 at psi = 85 deg for c = 0.05).
  *   - Below the horizon (cos psi <= 0 or cos th < 0) rho is exactly 0. At
  *     th = 90 deg exactly (with psi < 90 deg) rho is the finite limit of
  *     eq. (22) (G / cos th -> 2 cos(alpha) / cos(psi')). rho is never NaN,

@@ -46,9 +46,11 @@ static const cli_help help = {
     "after a header line starting with '#'. The diffuse term gives\n"
     "pi rho_d exactly; the facet term is integrated over the facet normal\n"
     "(the error estimate is the larger difference between the rules with\n"
-    "N, N/2 and N/4 points per axis). With the normalized form (--ks 1)\n"
-    "and fresnel off, A <= 1 within the error. Cost: about 1.3 N^2\n"
-    "evaluations per angle.",
+    "N, N/2 and N/4 points per axis). With the normalized form (--ks 1),\n"
+    "fresnel and diffuse off, A <= 1 within the error at PSI = 0, and at\n"
+    "every PSI with masking on (checked for c from 0.001 to 100); with\n"
+    "masking off A grows toward grazing (1.7 at PSI = 85 for c = 0.05).\n"
+    "Cost: about 1.3 N^2 evaluations per angle.",
     "  0  the table was printed\n"
     "  1  standard output not writable\n"
     "  2  a usage error: an unknown or bad option, an angle outside [0, 90),\n"

@@ -54,6 +54,12 @@ static int parse_size(const char *cmd, const char *what, const char *text,
     char *w;
     int rc;
 
+    /* "0x10" would read as 0 by 10: integers are decimal, say so. */
+    if (text[0] == '0' && (text[1] == 'x' || text[1] == 'X')) {
+        cli_error(cmd, "%s: '%s' is not W or WxH (integers are decimal; 0x "
+                  "is for reals)", what, CLI_Q(text));
+        return -1;
+    }
     if (!x)
         return cli_int(cmd, what, text, 1, TSB_EXR_MAX_SIZE, width) != 0 ? -1 : 0;
     if (x == text || x[1] == '\0' || strchr(x + 1, 'x')) {

@@ -83,7 +83,11 @@ void cli_help_print(const cli_command *cmd, FILE *out)
               "'=' (--opt=VALUE).\n"
               "  A repeated option takes its last value. Words that read "
               "as numbers\n"
-              "  (-30) are arguments, not options; '--' ends the options.\n",
+              "  (-30) are arguments, not options; '--' ends the options. "
+              "Real numbers are\n"
+              "  decimal or C99 hexadecimal (1e-3, 0x1p-3); integers "
+              "(counts, sizes) are\n"
+              "  decimal only (0x10 is an error).\n",
               out);
     fprintf(out, "\nExit status:\n%s\n", h->exit_status);
 }

@@ -54,7 +54,13 @@ int cli_int(const char *cmd, const char *what, const char *text, long lo,
     errno = 0;
     v = strtol(text, &end, 10);
     if (end == text || *end != '\0' || starts_blank(text)) {
-        cli_error(cmd, "%s: '%s' is not an integer", what, CLI_Q(text));
+        /* Integers are decimal only (reals take C99 hex, as strtod):
+         * say so when hex is what was tried. */
+        const char *t = text + (text[0] == '-' || text[0] == '+');
+        cli_error(cmd, "%s: '%s' is not an integer%s", what, CLI_Q(text),
+                  t[0] == '0' && (t[1] == 'x' || t[1] == 'X')
+                      ? " (integers are decimal; 0x is for reals)"
+                      : "");
         return -1;
     }
     if (errno == ERANGE || v < lo || v > hi) {

@@ -53,7 +53,11 @@ const cli_opt cli_material_options[] = {
              "0 <= S <= " TSB_XSTR(TSB_MAX_LEVEL)),
     MAT_SPEC("--ks", "K[,K,K]", TSB_SPEC_KS,
              "normalized specular level: s = k_s / (4 Z(c)),\n"
-             "K >= 0; k_s <= 1 with fresnel off keeps the albedo <= 1"),
+             "K >= 0; with fresnel off, k_s <= 1 keeps the facet\n"
+             "term's albedo <= 1 at normal incidence, and at\n"
+             "every psi with masking on (checked for c from\n"
+             "0.001 to 100); with masking off it grows toward\n"
+             "grazing (1.7 at psi = 85 for c = 0.05)"),
     {.name = "--effects", .type = CLI_CALL, .arg = "LIST", .set = take_effects,
      .help = "exactly the terms that are on: a comma list of\n"
      "fresnel, masking, diffuse, or 'none'"},

@@ -765,6 +765,99 @@ static void test_messages_quote_user_text(void **state)
     free(opt);
 }
 
+/* The albedo lines of "tsbrdf albedo ARGS": psi[i], a[i] (channel R) and
+ * err[i]; returns how many. */
+static int albedo_rows(const char *const *args, double *psi, double *a,
+                       double *err, int max)
+{
+    run_result r;
+    const char *line;
+    int n = 0;
+
+    run_v(&r, NULL, args);
+    assert_ok(&r);
+    for (line = r.out; *line && n < max; line = strchr(line, '\n') + 1) {
+        if (*line != '#') {
+            double g, b, eg, eb;
+            assert_int_equal(sscanf(line, "%lf %lf %lf %lf %lf %lf %lf", &psi[n],
+                                    &a[n], &g, &b, &err[n], &eg, &eb), 7);
+            n++;
+        }
+        if (!strchr(line, '\n'))
+            break;
+    }
+    run_free(&r);
+    return n;
+}
+
+/* What --ks's help (and the manuals) claim about the albedo, kept true:
+ * fresnel off and k_s = 1 give an albedo <= 1 (within its error) at every
+ * psi with masking on, for c from 0.001 to 100; at psi = 0 with masking
+ * off too; and with masking off it passes 1 toward grazing. */
+static void test_ks_albedo_claim(void **state)
+{
+    static const char *const cs[] = {"0.001", "0.01", "0.05", "0.2", "1",
+                                     "10", "100"};
+    double psi[8], a[8], err[8];
+    size_t i;
+    int k, n;
+    (void)state;
+
+    for (i = 0; i < sizeof cs / sizeof cs[0]; i++) {
+        n = albedo_rows(ARGS("albedo", "--ks", "1", "--effects", "masking",
+                             "--c", cs[i], "--psi", "0,30,60,85,89,89.9"),
+                        psi, a, err, 8);
+        assert_int_equal(n, 6);
+        for (k = 0; k < n; k++) {
+            if (!(a[k] <= 1.0 + err[k] + 1e-12)) {
+                print_error("c %s psi %g: albedo %.17g (error %g)\n", cs[i],
+                            psi[k], a[k], err[k]);
+                fail();
+            }
+        }
+        n = albedo_rows(ARGS("albedo", "--ks", "1", "--effects", "none",
+                             "--c", cs[i], "--psi", "0"),
+                        psi, a, err, 8);
+        assert_int_equal(n, 1);
+        assert_true(a[0] <= 1.0 + err[0] + 1e-12);
+    }
+    n = albedo_rows(ARGS("albedo", "--ks", "1", "--effects", "none", "--c",
+                         "0.05", "--psi", "85"),
+                    psi, a, err, 8);
+    assert_int_equal(n, 1);
+    assert_true(a[0] > 1.6 && a[0] < 1.8);
+}
+
+/* One rule for every number: reals take decimal and C99 hex (strtod),
+ * integers decimal only, and the message says so. */
+static void test_number_syntax_rule(void **state)
+{
+    run_result a, b;
+    (void)state;
+    RUN(&a, "eval", "--c", "0x1p-2", "--diffuse", "0x1.8p-1", "0x1.68p5",
+        "30", "0");
+    RUN(&b, "eval", "--c", "0.25", "--diffuse", "0.75", "45", "30", "0");
+    assert_ok(&a);
+    assert_ok(&b);
+    assert_string_equal(a.out, b.out);
+    run_free(&a);
+    run_free(&b);
+    RUN(&a, "slice", "--size", "0x10", "-o", "x.exr");
+    assert_failed(&a, 2, "--size: '0x10' is not W or WxH (integers are decimal");
+    run_free(&a);
+    RUN(&a, "bake", "--threads", "0X2", "-o", "x.binary");
+    assert_failed(&a, 2, "--threads: '0X2' is not an integer (integers are decimal");
+    run_free(&a);
+    RUN(&a, "albedo", "--samples", "1e3");
+    assert_failed(&a, 2, "--samples: '1e3' is not an integer\n");
+    run_free(&a);
+    RUN(&a, "eval", "--help");
+    assert_ok(&a);
+    assert_contains(a.out, "decimal or C99 hexadecimal");
+    assert_contains(a.out, "decimal only (0x10 is an error)");
+    run_free(&a);
+}
+
 /* A file that is not there or not readable: the reason the system gives,
  * not "input/output error" before it. */
 static void test_file_errors_say_why(void **state)
@@ -1171,6 +1264,8 @@ int main(void)
         T(test_eval_ratio_specular_is_one),
         T(test_messages_quote_user_text),
         T(test_file_errors_say_why),
+        T(test_ks_albedo_claim),
+        T(test_number_syntax_rule),
         T(test_eval_below_horizon),
         T(test_eval_format),
         T(test_eval_angle_count),

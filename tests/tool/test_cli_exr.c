@@ -250,7 +250,10 @@ static void test_bad_size(void **state)
     BAD(state, 2, "--size: '-5x' is not an integer", "lobes", "--size", "-5x");
     BAD(state, 2, "--size: 'big' is not an integer", "lobes", "--size", "big");
     BAD(state, 2, "--size: '64x64' is not an integer", "lobes", "--size", "64x64");
-    BAD(state, 2, "--size: 0 is out of range", "slice", "--size", "0x5");
+    BAD(state, 2, "--size: 00 is out of range", "slice", "--size", "00x5");
+    /* hex is for reals only: 0x5 is neither 5 nor 0 by 5 */
+    BAD(state, 2, "--size: '0x5' is not W or WxH (integers are decimal", "slice",
+        "--size", "0x5");
     BAD(state, 2, "--size: 20000 is out of range", "slice", "--size", "5x20000");
     BAD(state, 2, "--size: '256x' is not W or WxH", "slice", "--size", "256x");
     BAD(state, 2, "--size: 'x256' is not W or WxH", "slice", "--size", "x256");

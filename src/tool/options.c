@@ -53,7 +53,11 @@ const cli_opt cli_material_options[] = {
              "0 <= S <= " TSB_XSTR(TSB_MAX_LEVEL)),
     MAT_SPEC("--ks", "K[,K,K]", TSB_SPEC_KS,
              "normalized specular level: s = k_s / (4 Z(c)),\n"
-             "K >= 0; k_s <= 1 with fresnel off keeps the albedo <= 1"),
+             "K >= 0; with fresnel off, k_s <= 1 keeps the facet\n"
+             "term's albedo <= 1 at normal incidence, and at\n"
+             "every psi with masking on (checked for c from\n"
+             "0.001 to 100); with masking off it grows toward\n"
+             "grazing (1.7 at psi = 85 for c = 0.05)"),
     {.name = "--effects", .type = CLI_CALL, .arg = "LIST", .set = take_effects,
      .help = "exactly the terms that are on: a comma list of\n"
      "fresnel, masking, diffuse, or 'none'"},
@@ -75,7 +79,7 @@ static void unknown_preset(const char *cmd, const char *name)
             strncat(list, ", ", sizeof list - strlen(list) - 1);
         strncat(list, tsb_preset_at(i)->name, sizeof list - strlen(list) - 1);
     }
-    cli_error(cmd, "--material: unknown material '%s' (known: %s)", name,
+    cli_error(cmd, "--material: unknown material '%s' (known: %s)", CLI_Q(name),
               list);
 }
 
@@ -88,8 +92,8 @@ static int take_preset(void *opts, const char *cmd, const cli_opt *o,
     /* It is the base whatever its position, so a second one could only
      * be a mistake. */
     if (m->preset) {
-        cli_error(cmd, "--material given twice ('%s' and '%s')", m->preset,
-                  value);
+        cli_error(cmd, "--material given twice ('%s' and '%s')", CLI_Q(m->preset),
+                  CLI_Q(value));
         return -1;
     }
     if (!tsb_preset_find(value)) {
@@ -130,7 +134,7 @@ static int take_effects(void *opts, const char *cmd, const cli_opt *o,
         cli_error(cmd,
                   "--effects: '%s' is not a list of fresnel, masking, "
                   "diffuse (each at most once) or 'none'",
-                  value);
+                  CLI_Q(value));
         return -1;
     }
     m->has_effects = 1;

@@ -681,6 +681,207 @@ static void test_eval_paths_agree(void **state)
     }
 }
 
+/* Each line of err starts "tsbrdf: ", is shorter than 300 bytes and holds
+ * no control character nor byte outside printable UTF-8 (the escapes of
+ * diag.c's cli_quote stand for them). */
+static void assert_short_lines(const char *err)
+{
+    const char *line = err;
+    assert_diagnostics(err);
+    while (*line) {
+        const char *nl = strchr(line, '\n'), *p;
+        assert_non_null(nl);
+        if (nl - line >= 300) {
+            print_error("a message of %d bytes: %.120s...\n", (int)(nl - line), line);
+            fail();
+        }
+        for (p = line; p < nl; p++)
+            assert_true((unsigned char)*p >= 0x20 && *p != 0x7f &&
+                        (unsigned char)*p != 0xff && (unsigned char)*p != 0xfe);
+        line = nl + 1;
+    }
+}
+
+/* User text in a message is escaped and cut: a newline, an escape
+ * sequence, bytes that are not UTF-8 and a 130 KB word, each as an
+ * option value, an option name, a command, a material, an effect list,
+ * an angle, a file to read and a file to write. */
+static void test_messages_quote_user_text(void **state)
+{
+    fixture *f = *state;
+    static const size_t big_len = 130000; /* under the kernel's 128 KiB
+                                             limit of one argument */
+    char *big = malloc(big_len + 1), *opt = malloc(big_len + 3);
+    char out[1000];
+    const char *texts[4];
+    size_t i;
+
+    assert_non_null(big);
+    assert_non_null(opt);
+    memset(big, 'a', big_len);
+    big[big_len] = '\0';
+    texts[0] = "x\ny";
+    texts[1] = "\x1b[31mred";
+    texts[2] = "\xff\xfe\xc3(";
+    texts[3] = big;
+    for (i = 0; i < 4; i++) {
+        const char *t = texts[i];
+        run_result r;
+        snprintf(opt, big_len + 3, "--%s", t);
+        snprintf(out, sizeof out, "%s/%.200s/x.binary", f->dir, t);
+#define QUOTED(want, ...)                                                  \
+        do {                                                                 \
+            RUN(&r, __VA_ARGS__);                                            \
+            assert_int_equal(r.status, want);                                \
+            assert_short_lines(r.err);                                       \
+            run_free(&r);                                                    \
+        } while (0)
+        QUOTED(2, "bake", "--c", t);
+        QUOTED(2, "bake", "--threads", t);
+        QUOTED(2, "bake", "--n", t, "-o", out);
+        QUOTED(2, "bake", opt);
+        QUOTED(2, t);
+        QUOTED(2, "eval", "--material", t);
+        QUOTED(2, "eval", "--effects", t);
+        QUOTED(2, "eval", "1", "2", t);
+        QUOTED(2, "eval", "1", "2", "3", t);
+        QUOTED(2, "plot", "--figure", t, "-o", out);
+        QUOTED(1, "info", t);
+        QUOTED(1, "lookup", t, "1", "2", "3");
+        QUOTED(1, "bake", "-o", i == 3 ? t : out);
+#undef QUOTED
+    }
+    {
+        run_result r;
+        RUN(&r, "eval", "--c", "x\ny");
+        assert_failed(&r, 2, "tsbrdf: eval: --c: 'x\\ny' is not a number\n");
+        run_free(&r);
+        RUN(&r, "eval", "--c", big);
+        assert_failed(&r, 2, "--c: 'aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa...' "
+                             "is not a number\n");
+        run_free(&r);
+    }
+    free(big);
+    free(opt);
+}
+
+/* The albedo lines of "tsbrdf albedo ARGS": psi[i], a[i] (channel R) and
+ * err[i]; returns how many. */
+static int albedo_rows(const char *const *args, double *psi, double *a,
+                       double *err, int max)
+{
+    run_result r;
+    const char *line;
+    int n = 0;
+
+    run_v(&r, NULL, args);
+    assert_ok(&r);
+    for (line = r.out; *line && n < max; line = strchr(line, '\n') + 1) {
+        if (*line != '#') {
+            double g, b, eg, eb;
+            assert_int_equal(sscanf(line, "%lf %lf %lf %lf %lf %lf %lf", &psi[n],
+                                    &a[n], &g, &b, &err[n], &eg, &eb), 7);
+            n++;
+        }
+        if (!strchr(line, '\n'))
+            break;
+    }
+    run_free(&r);
+    return n;
+}
+
+/* What --ks's help (and the manuals) claim about the albedo, kept true:
+ * fresnel off and k_s = 1 give an albedo <= 1 (within its error) at every
+ * psi with masking on, for c from 0.001 to 100; at psi = 0 with masking
+ * off too; and with masking off it passes 1 toward grazing. */
+static void test_ks_albedo_claim(void **state)
+{
+    static const char *const cs[] = {"0.001", "0.01", "0.05", "0.2", "1",
+                                     "10", "100"};
+    double psi[8], a[8], err[8];
+    size_t i;
+    int k, n;
+    (void)state;
+
+    for (i = 0; i < sizeof cs / sizeof cs[0]; i++) {
+        n = albedo_rows(ARGS("albedo", "--ks", "1", "--effects", "masking",
+                             "--c", cs[i], "--psi", "0,30,60,85,89,89.9"),
+                        psi, a, err, 8);
+        assert_int_equal(n, 6);
+        for (k = 0; k < n; k++) {
+            if (!(a[k] <= 1.0 + err[k] + 1e-12)) {
+                print_error("c %s psi %g: albedo %.17g (error %g)\n", cs[i],
+                            psi[k], a[k], err[k]);
+                fail();
+            }
+        }
+        n = albedo_rows(ARGS("albedo", "--ks", "1", "--effects", "none",
+                             "--c", cs[i], "--psi", "0"),
+                        psi, a, err, 8);
+        assert_int_equal(n, 1);
+        assert_true(a[0] <= 1.0 + err[0] + 1e-12);
+    }
+    n = albedo_rows(ARGS("albedo", "--ks", "1", "--effects", "none", "--c",
+                         "0.05", "--psi", "85"),
+                    psi, a, err, 8);
+    assert_int_equal(n, 1);
+    assert_true(a[0] > 1.6 && a[0] < 1.8);
+}
+
+/* One rule for every number: reals take decimal and C99 hex (strtod),
+ * integers decimal only, and the message says so. */
+static void test_number_syntax_rule(void **state)
+{
+    run_result a, b;
+    (void)state;
+    RUN(&a, "eval", "--c", "0x1p-2", "--diffuse", "0x1.8p-1", "0x1.68p5",
+        "30", "0");
+    RUN(&b, "eval", "--c", "0.25", "--diffuse", "0.75", "45", "30", "0");
+    assert_ok(&a);
+    assert_ok(&b);
+    assert_string_equal(a.out, b.out);
+    run_free(&a);
+    run_free(&b);
+    RUN(&a, "slice", "--size", "0x10", "-o", "x.exr");
+    assert_failed(&a, 2, "--size: '0x10' is not W or WxH (integers are decimal");
+    run_free(&a);
+    RUN(&a, "bake", "--threads", "0X2", "-o", "x.binary");
+    assert_failed(&a, 2, "--threads: '0X2' is not an integer (integers are decimal");
+    run_free(&a);
+    RUN(&a, "albedo", "--samples", "1e3");
+    assert_failed(&a, 2, "--samples: '1e3' is not an integer\n");
+    run_free(&a);
+    RUN(&a, "eval", "--help");
+    assert_ok(&a);
+    assert_contains(a.out, "decimal or C99 hexadecimal");
+    assert_contains(a.out, "decimal only (0x10 is an error)");
+    run_free(&a);
+}
+
+/* A file that is not there or not readable: the reason the system gives,
+ * not "input/output error" before it. */
+static void test_file_errors_say_why(void **state)
+{
+    fixture *f = *state;
+    char missing[700];
+    run_result r;
+
+    snprintf(missing, sizeof missing, "%s/missing.binary", f->dir);
+    RUN(&r, "lookup", missing, "45", "45", "0");
+    assert_failed(&r, 1, ": cannot open '");
+    assert_contains(r.err, "': No such file or directory\n");
+    assert_true(strstr(r.err, "input/output error") == NULL);
+    run_free(&r);
+    RUN(&r, "info", missing);
+    assert_failed(&r, 1, "No such file or directory");
+    assert_true(strstr(r.err, "input/output error") == NULL);
+    run_free(&r);
+    RUN(&r, "bake", "-o", "/nonexistent-dir/x.binary");
+    assert_failed(&r, 1, "No such file or directory");
+    assert_true(strstr(r.err, "input/output error") == NULL);
+    run_free(&r);
+}
+
 static void test_eval_runtime_errors(void **state)
 {
     run_result r;
@@ -689,6 +890,18 @@ static void test_eval_runtime_errors(void **state)
     RUN(&r, "eval", "--ratio", "95", "30", "0");
     assert_failed(&r, 1, "tsbrdf: eval: at (95, 30, 0): ");
     assert_contains(r.err, "PSI < 90");
+    run_free(&r);
+    /* A zero reference is not masking at a grazing angle, and the
+     * message says which it is. */
+    RUN(&r, "eval", "--ratio", "--diffuse", "0", "--specular", "0", "45",
+        "10", "0");
+    assert_failed(&r, 1, "tsbrdf: eval: at (45, 10, 0): eq. 23 has no value: "
+                         "the reference rho(PSI; PSI, 0) is 0");
+    assert_true(strstr(r.err, "masking") == NULL);
+    run_free(&r);
+    RUN(&r, "eval", "--ratio", "--effects", "diffuse", "45", "90", "0");
+    assert_failed(&r, 1, "tsbrdf: eval: at (45, 90, 0): ");
+    assert_contains(r.err, "masking is off at a grazing angle");
     run_free(&r);
     /* Data that cannot be written is a failure. */
     {
@@ -1159,6 +1372,10 @@ int main(void)
         T(test_bad_names),
         T(test_bad_bench_options),
         T(test_eval_ratio_specular_is_one),
+        T(test_messages_quote_user_text),
+        T(test_file_errors_say_why),
+        T(test_ks_albedo_claim),
+        T(test_number_syntax_rule),
         T(test_eval_below_horizon),
         T(test_eval_format),
         T(test_eval_angle_count),

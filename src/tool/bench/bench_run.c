@@ -155,7 +155,15 @@ void bench_flush_rows(bench *b)
             printf("%-18s %-13s %10s %10s %11s %11s\n", r->task, r->setting,
                    sec, bytes, mx, rms);
     }
-    fflush(stdout);
+    bench_flush_stdout(b);
+}
+
+void bench_flush_stdout(bench *b)
+{
+    /* The errno of the write that failed, kept: by the end of the run it
+     * is long overwritten, and the message must name this one. */
+    if (fflush(stdout) != 0 && b->out_errno == 0)
+        b->out_errno = errno ? errno : EIO;
 }
 
 /* Adds and prints a row of seconds, bytes and errors (e may be NULL). */
@@ -219,7 +227,7 @@ int bench_make_dir(bench *b)
     }
     snprintf(b->dir, len, "%s/tsbrdf-bench.XXXXXX", base);
     if (!mkdtemp(b->dir)) {
-        cli_error(b->cmd, "cannot create a directory in '%s': %s", base,
+        cli_error(b->cmd, "cannot create a directory in '%s': %s", CLI_Q(base),
                   strerror(errno));
         free(b->dir);
         b->dir = NULL;
@@ -239,7 +247,7 @@ int bench_remove_dir(bench *b)
     remove(b->merl_path);
     remove(b->lobes_path);
     if (rmdir(b->dir) != 0) {
-        cli_error(b->cmd, "cannot remove '%s': %s", b->dir, strerror(errno));
+        cli_error(b->cmd, "cannot remove '%s': %s", CLI_Q(b->dir), strerror(errno));
         rc = CLI_FAIL;
     }
     free(b->dir);

@@ -125,8 +125,9 @@ static const cli_help help = {
     "  effects-lobes the lobes write (N = 256) likewise, error vs the\n"
     "                all-on image\n"
     "The G, rho, lookup and albedo loops run on one thread; bakes and lobes\n"
-    "use OpenMP's default threads. A default run takes about half a minute\n"
-    "on two cores (the albedo reference alone about 20 s); SIGINT,\n"
+    "use OpenMP's default threads. A default run takes about a minute on\n"
+    "two idle cores (44 s measured; longer when they are busy) and --quick\n"
+    "a few seconds (the albedo reference alone about 20 s); SIGINT,\n"
     "SIGTERM or another signal that ends a process stops it at the next\n"
     "check (an albedo call is not\n"
     "interrupted) and remove the temporary directory, made with mkdtemp\n"
@@ -235,7 +236,7 @@ static int run(bench *b, const char *material)
         printf("%-18s %-13s %10s %10s %11s %11s\n", "task", "setting",
                "seconds", "bytes", "max_rel_err", "rms_rel_err");
     }
-    fflush(stdout);
+    bench_flush_stdout(b);
     if ((rc = bench_task_paths(b, pairs, 0)) != CLI_OK ||
         (rc = bench_task_paths(b, pairs, 1)) != CLI_OK ||
         (rc = bench_task_merl(b, wi, wo)) != CLI_OK ||
@@ -249,10 +250,18 @@ static int run(bench *b, const char *material)
         bench_put_references(b);
     if (p->plot)
         rc = bench_write_plot(b, material);
-    if (rc == CLI_OK && (fflush(stdout) != 0 || ferror(stdout))) {
-        cli_error(b->cmd, "standard output: %s", strerror(errno));
+    bench_flush_stdout(b);
+    if (rc == CLI_OK && (b->out_errno != 0 || ferror(stdout))) {
+        /* One message, with the errno of the write that failed; the
+         * error flag is cleared (the failed flush dropped what it held)
+         * so that the program's last check of stdout does not say it a
+         * second time with whatever errno is left by then. */
+        cli_error(b->cmd, "cannot write to standard output: %s",
+                  strerror(b->out_errno ? b->out_errno : EIO));
         rc = CLI_FAIL;
     }
+    if (b->out_errno != 0)
+        clearerr(stdout);
 done:
     free(pairs);
     free(wo);

@@ -68,6 +68,8 @@ set(TSB_CORE_SOURCES
   src/core/material.c
   src/core/presets.c
   src/core/albedo.c
+  src/core/sample.c
+  src/core/batch.c
 )
 # The paper's path compiled a second time in long double (src/core/real.h),
 # with the reference evaluation that uses it: checking aids, internal.
@@ -103,6 +105,16 @@ function(tsb_objects name)
   target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L)
 endfunction()
 tsb_objects(tsbrdf_core ${TSB_CORE_SOURCES})
+# The batch evaluator's loops are for the vectorizer: OpenMP's simd
+# directives alone (no threads: src/core has no OpenMP runtime), libmvec's
+# vector atan2 and exp, and no errno or FP-trap side effects to keep the
+# loops scalar (values are unchanged: these flags only let sqrt be an
+# instruction and selects replace branches).
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/core/batch.c PROPERTIES
+    COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno;-fno-trapping-math"
+    COMPILE_DEFINITIONS TSB_OPENMP_SIMD=1)
+endif()
 tsb_objects(tsbrdf_core_ld ${TSB_CORE_LD_SOURCES})
 target_compile_definitions(tsbrdf_core_ld PRIVATE TSB_REAL_LD=1)
 tsb_objects(tsbrdf_io ${TSB_IO_SOURCES})

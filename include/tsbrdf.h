@@ -372,6 +372,67 @@ TSB_API tsb_status tsb_albedo_deg(const tsb_model *model, double psi_deg, int sa
                           double error[TSB_CHANNELS]);
 
 /* ------------------------------------------------------------------ */
+/* Importance sampling, for renderers (Monte Carlo estimators).         */
+/* ------------------------------------------------------------------ */
+
+/* (Named tsb_sample_dir because tsb_sample is the MERL bin-position type
+ * below.) Draws an outgoing direction for light from w_i (normalized internally;
+ * it must point above the horizon, w_i.z > 0) from three numbers u1, u2, u3
+ * uniform in [0, 1) (1 is accepted and taken as the largest double below
+ * it). Gives the unit direction *w_o, its density *pdf per unit solid angle
+ * of w_o (the value tsb_pdf() gives for it) and rho, the BRDF at the pair
+ * (tsb_eval()'s value), so that a renderer weights the sample by
+ * rho cos(th) / pdf. The same u give the same sample.
+ *
+ * The density is a mixture of a facet lobe (the facet normal h drawn from
+ * p(alpha) ~ exp(-k^2 alpha^2) alpha on [0, pi/2], k = c per radian,
+ * a closed-form inverse; phi_h uniform; w_o the mirror of w_i about h) and
+ * the cosine lobe cos(th) / pi for the diffuse term; each lobe only when
+ * the material calls for it (no facet lobe where s = 0, no cosine lobe with
+ * the diffuse effect off), weighted after an estimate of its albedo at
+ * w_i. pdf > 0 wherever rho > 0; never NaN or infinite.
+ *
+ * The facet lobe can reflect w_i about h to below the horizon: such a
+ * sample is returned with TSB_OK, *w_o (w_o.z < 0) and *pdf set and
+ * rho = 0 (weight 0: the renderer counts it as absorbed).
+ * Errors (w_o = 0, pdf = 0, rho = 0): TSB_ERR_NULL, TSB_ERR_DIRECTION for
+ * a zero or non-finite w_i, TSB_ERR_RANGE for w_i at or below the horizon,
+ * a u outside [0, 1] or NaN, or a model tsb_model_init() did not make.
+ * tsb_eval()'s statuses pass through with the sample set: TSB_ERR_OVERFLOW
+ * (DBL_MAX in a channel), TSB_ERR_DIVERGENT (masking off and w_o exactly
+ * on the horizon; rho = 0). */
+TSB_API tsb_status tsb_sample_dir(const tsb_model *model, tsb_vec3 w_i, double u1,
+                                  double u2, double u3, tsb_vec3 *w_o, double *pdf,
+                              double rho[TSB_CHANNELS]);
+
+/* The density (per unit solid angle of w_o, over the whole sphere) with
+ * which tsb_sample_dir() draws w_o for w_i, for multiple importance sampling.
+ * It integrates to 1 over the sphere; the part below the horizon is the
+ * probability of a weight-0 sample. Errors (pdf = 0): TSB_ERR_NULL,
+ * TSB_ERR_DIRECTION (a zero or non-finite vector), TSB_ERR_RANGE (w_i at
+ * or below the horizon, or a model tsb_model_init() did not make). */
+TSB_API tsb_status tsb_pdf(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
+                           double *pdf);
+
+/* ------------------------------------------------------------------ */
+/* Batch evaluation.                                                    */
+/* ------------------------------------------------------------------ */
+
+/* rho for n pairs: rho[3 j + c] is channel c of pair (w_i[j], w_o[j]), the
+ * value tsb_eval() gives for it (to 1e-13 relative; the same horizon rule:
+ * 0 below it), computed several pairs at a time with the widest vector
+ * instructions the processor has (chosen at run time). The paper path
+ * (model->path = TSB_PATH_PAPER) is evaluated pair by pair with
+ * tsb_eval(). Every pair is evaluated whatever the others give; the status
+ * is the first non-OK status in pair order that tsb_eval() would return
+ * for a pair (TSB_ERR_DIRECTION: that pair's rho 0; TSB_ERR_DIVERGENT:
+ * rho 0; TSB_ERR_OVERFLOW: DBL_MAX), else TSB_OK. n = 0 is TSB_OK; the
+ * arrays may then be NULL. */
+TSB_API tsb_status tsb_eval_n(const tsb_model *model, size_t n,
+                              const tsb_vec3 *w_i, const tsb_vec3 *w_o,
+                              double *rho);
+
+/* ------------------------------------------------------------------ */
 /* Progress and cancellation (for long bakes).                          */
 /* ------------------------------------------------------------------ */
 

@@ -70,6 +70,11 @@ void tsb_model_fresnel3(const tsb_model *m, double cos_d,
  * holds DBL_MAX, and the function returns 1; else 0. */
 int tsb_model_combine(const tsb_model *m, const double F[TSB_CHANNELS],
                       double D, double q, double rho[TSB_CHANNELS]);
+
+/* sample.c: tsb_pdf() times scale, the same code (scale 1 is tsb_pdf);
+ * the tests' hook for a deliberately wrong density. */
+tsb_status tsb_sample_pdf_scaled(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
+                                 double scale, double *pdf);
 #endif /* !TSB_REAL_LD */
 
 #endif

@@ -1,0 +1,212 @@
+/* sample.c - importance sampling of eq. (12): tsb_sample_dir() draws w_o for a
+ * given w_i, tsb_pdf() gives the density of what it draws. The two sit
+ * side by side (as in Mitsuba 3's microfacet.h) so that their agreement can
+ * be read on one screen; tests/core/test_sample.c holds them together with a
+ * chi-square test.
+ *
+ * Two lobes, mixed:
+ *
+ *   facet lobe (on when some s > 0): the facet normal h is drawn from a
+ *     proposal close to D(alpha) sin(alpha) d(alpha), with k = c 180 / pi
+ *     (c per degree, k per radian, so D = exp(-k^2 alpha^2)):
+ *         p(alpha) = 2 k^2 alpha exp(-k^2 alpha^2) / T   on [0, pi/2],
+ *         T = 1 - exp(-K),  K = k^2 (pi/2)^2,
+ *     whose CDF (1 - exp(-k^2 alpha^2)) / T inverts in closed form,
+ *         alpha = sqrt(-log1p(-u T)) / k       (alpha = pi/2 sqrt(u), c = 0),
+ *     and phi_h = 2 pi u uniform. Per unit solid angle of h that is
+ *         p_h(h) = p(alpha) / (2 pi sin alpha)
+ *                = 4 / pi^3 (K / T) D(alpha) (alpha / sin alpha),
+ *     exactly (K / T -> 1 as c -> 0). w_o = 2 (w_i . h) h - w_i, and the
+ *     Jacobian of h -> w_o is 1 / (4 |w_o . h|), with |w_o . h| =
+ *     |w_i + w_o| / 2 for unit vectors. Reflection about h and about -h give
+ *     the same w_o, so the density of w_o is p_h of whichever of
+ *     +-(w_i + w_o) points up: every w_o (also below the horizon, where
+ *     rho = 0) comes from exactly one sampled h.
+ *   cosine lobe (on with the diffuse effect and some rho_d > 0; also the
+ *     only lobe when rho is 0 everywhere): cos(th) / pi on the upper
+ *     hemisphere.
+ *
+ * Lobe weights follow a cheap estimate of each lobe's albedo at this w_i:
+ * 4 Z mean(s) F(cos psi; mean n, mean k) for the facets (the normalized form
+ * with G = 1 and F at the mirror's facet angle), pi mean(rho_d) for the
+ * diffuse term, clamped to [0.1, 0.9] when both are on (G and the masking-off
+ * divergence near grazing are not in the estimate). The weights depend on
+ * the model and w_i only, and sample and pdf compute them with the same
+ * function, so they change the variance, never the density. */
+#include "core.h"
+
+#include <math.h>
+
+/* The mixture for one model and w_i: probability of the facet lobe. */
+typedef struct lobes {
+    double p_spec;   /* in [0, 1]                                       */
+    double k2;       /* k^2, per radian^2 (0: D = 1)                    */
+    double T;        /* 1 - exp(-K)                                     */
+    double KT;       /* K / T                                           */
+} lobes;
+
+static void lobes_of(const tsb_model *m, double cos_i, lobes *l)
+{
+    int spec = 0, diff = 0;
+    double ms = 0.0, md = 0.0, mn = 0.0, mk = 0.0;
+    for (int c = 0; c < TSB_CHANNELS; ++c) {
+        ms += m->mat.s[c];
+        md += m->mat.rho_d[c];
+        mn += m->mat.n[c];
+        mk += m->mat.k[c];
+        if (m->mat.s[c] > 0.0) spec = 1;
+    }
+    if ((m->mat.effects & TSB_EFFECT_DIFFUSE) && md > 0.0) diff = 1;
+    if (spec && diff) {
+        double F = (m->mat.effects & TSB_EFFECT_FRESNEL)
+            ? tsb_fresnel(cos_i, mn / TSB_CHANNELS, mk / TSB_CHANNELS) : 1.0;
+        double ws = 4.0 * m->norm * ms * F, wd = TSB_PI * md;
+        double p = ws / (ws + wd);
+        l->p_spec = !(p >= 0.1) ? 0.1 : (p > 0.9 ? 0.9 : p);
+    } else {
+        l->p_spec = spec ? 1.0 : 0.0;
+    }
+    double k = m->mat.c / TSB_DEG;
+    double K = k * k * (0.25 * TSB_PI * TSB_PI);
+    l->k2 = k * k;
+    if (K > 0.0) {
+        l->T = -expm1(-K);
+        l->KT = K / l->T;
+    } else {
+        l->k2 = 0.0;
+        l->T = 0.0;
+        l->KT = 1.0;
+    }
+}
+
+/* Unit vector, or 0 for a zero or non-finite one. */
+static int unit3(tsb_vec3 v, double o[3])
+{
+    double l = hypot(hypot(v.x, v.y), v.z);
+    if (!isfinite(l) || !(l > 0.0)) return 0;
+    o[0] = v.x / l;
+    o[1] = v.y / l;
+    o[2] = v.z / l;
+    return 1;
+}
+
+/* The density of the mixture at unit w_o (whole sphere), times scale (1,
+ * except for the test hook). Floored at DBL_MIN where the facet lobe can
+ * reach w_o, so that pdf > 0 wherever a sample can land. */
+static double mixture_pdf(const tsb_model *m, const lobes *l, const double i[3],
+                          const double o[3])
+{
+    double pd = 0.0, ps = 0.0;
+    if (l->p_spec < 1.0 && o[2] > 0.0) pd = o[2] / TSB_PI;
+    if (l->p_spec > 0.0) {
+        double s[3] = { i[0] + o[0], i[1] + o[1], i[2] + o[2] };
+        double sxy = s[0] * s[0] + s[1] * s[1], ss = sxy + s[2] * s[2];
+        double ls, lxy;
+        if (ss > 1e-280) {
+            ls = sqrt(ss);
+            lxy = sqrt(sxy);
+        } else { /* w_o ~ -w_i: keep the tiny sum from underflowing */
+            ls = hypot(hypot(s[0], s[1]), s[2]);
+            lxy = hypot(s[0], s[1]);
+        }
+        if (ls > 0.0) {
+            double alpha = atan2(lxy, fabs(s[2]));      /* of the upward h */
+            double sin_a = lxy / ls;
+            double ratio = sin_a > 0.0 ? alpha / sin_a : 1.0;
+            double ph = 4.0 / (TSB_PI * TSB_PI * TSB_PI) * l->KT *
+                        tsb_facet_D(m->mat.c, alpha / TSB_DEG) * ratio;
+            ps = ph / (2.0 * ls);                       /* / (4 |w_o . h|) */
+            if (!(ps >= DBL_MIN)) ps = DBL_MIN;
+            if (!(ps <= DBL_MAX)) ps = DBL_MAX;
+        }
+    }
+    return l->p_spec * ps + (1.0 - l->p_spec) * pd;
+}
+
+/* The facet lobe: h from (u2, u3), w_o its reflection of w_i. */
+static void sample_facet(const lobes *l, const double i[3], double u2,
+                         double u3, double o[3])
+{
+    double alpha;
+    if (l->k2 > 0.0)
+        alpha = sqrt(-log1p(-u2 * l->T) / l->k2);
+    else
+        alpha = 0.5 * TSB_PI * sqrt(u2);
+    if (!(alpha <= 0.5 * TSB_PI)) alpha = 0.5 * TSB_PI;
+    double phi = 2.0 * TSB_PI * u3;
+    double sa = sin(alpha), ca = cos(alpha);
+    double h[3] = { sa * cos(phi), sa * sin(phi), ca };
+    double d = i[0] * h[0] + i[1] * h[1] + i[2] * h[2];
+    for (int c = 0; c < 3; ++c) o[c] = 2.0 * d * h[c] - i[c];
+}
+
+/* The cosine lobe. u2 < 1, so cos th > 0. */
+static void sample_cosine(double u2, double u3, double o[3])
+{
+    double r = sqrt(u2), phi = 2.0 * TSB_PI * u3;
+    o[0] = r * cos(phi);
+    o[1] = r * sin(phi);
+    o[2] = sqrt(1.0 - u2);
+}
+
+/* u in [0, 1] (1 is taken as the largest double below 1), else 0. */
+static int unit_u(double u, double *out)
+{
+    if (!(u >= 0.0 && u <= 1.0)) return 0;
+    *out = u < 1.0 ? u : 1.0 - 0x1p-53;
+    return 1;
+}
+
+tsb_status tsb_sample_pdf_scaled(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
+                                 double scale, double *pdf)
+{
+    if (!m || !pdf) return TSB_ERR_NULL;
+    *pdf = 0.0;
+    if (tsb_model_check(m) != TSB_OK) return TSB_ERR_RANGE;
+    double i[3], o[3];
+    if (!unit3(w_i, i) || !unit3(w_o, o)) return TSB_ERR_DIRECTION;
+    if (!(i[2] > 0.0)) return TSB_ERR_RANGE;
+    lobes l;
+    lobes_of(m, i[2], &l);
+    *pdf = scale * mixture_pdf(m, &l, i, o);
+    return TSB_OK;
+}
+
+tsb_status tsb_pdf(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o, double *pdf)
+{
+    return tsb_sample_pdf_scaled(m, w_i, w_o, 1.0, pdf);
+}
+
+tsb_status tsb_sample_dir(const tsb_model *m, tsb_vec3 w_i, double u1, double u2,
+                      double u3, tsb_vec3 *w_o, double *pdf,
+                      double rho[TSB_CHANNELS])
+{
+    if (!m || !w_o || !pdf || !rho) return TSB_ERR_NULL;
+    w_o->x = w_o->y = w_o->z = 0.0;
+    *pdf = 0.0;
+    rho[0] = rho[1] = rho[2] = 0.0;
+    if (tsb_model_check(m) != TSB_OK) return TSB_ERR_RANGE;
+    double i[3], o[3];
+    if (!unit3(w_i, i)) return TSB_ERR_DIRECTION;
+    if (!(i[2] > 0.0)) return TSB_ERR_RANGE;
+    if (!unit_u(u1, &u1) || !unit_u(u2, &u2) || !unit_u(u3, &u3))
+        return TSB_ERR_RANGE;
+    lobes l;
+    lobes_of(m, i[2], &l);
+    if (u1 < l.p_spec)
+        sample_facet(&l, i, u2, u3, o);
+    else
+        sample_cosine(u2, u3, o);
+    tsb_vec3 v = { o[0], o[1], o[2] };
+    if (!unit3(v, o)) { /* cannot happen: |w_o| = 1 to rounding */
+        o[0] = o[1] = 0.0;
+        o[2] = 1.0;
+    }
+    w_o->x = o[0];
+    w_o->y = o[1];
+    w_o->z = o[2];
+    *pdf = mixture_pdf(m, &l, i, o);
+    if (!(o[2] >= 0.0)) return TSB_OK; /* below the horizon: rho = 0 */
+    tsb_vec3 wi = { i[0], i[1], i[2] }, wo = { o[0], o[1], o[2] };
+    return tsb_eval(m, wi, wo, rho);
+}

@@ -16,7 +16,7 @@
  * So each pair carries an estimate of its difference from tsb_eval, and
  * every pair whose estimate exceeds 2e-14 relative in a channel, or that
  * needs tsb_eval's care (a direction near the horizon or below ~1e-100 or
- * above ~1e100 in length, w_i ~ -w_o, D near the bottom of the range,
+ * above ~1e100 in length, |w_i + w_o| < 0.1, D near the bottom of the range,
  * q near overflow, masking off at grazing), is evaluated again by tsb_eval
  * itself. */
 #include "core.h"
@@ -62,7 +62,7 @@ typedef struct kblock {
     double v[6][BLOCK];        /* w_i x, y, z, w_o x, y, z               */
     double cos_d[BLOCK];
     double dq[BLOCK];          /* D q                                    */
-    double t2[BLOCK];          /* (c alpha_deg)^2                        */
+    double err[BLOCK];         /* relative difference from tsb_eval      */
     double F[TSB_CHANNELS][BLOCK];
     int ok[BLOCK];             /* 1: the fast path holds; 0: tsb_eval   */
     int zero[BLOCK];           /* 1: below the horizon, rho = 0         */
@@ -73,6 +73,7 @@ static void kernel(const kconst *kc, int nb, const tsb_vec3 *wi,
                    const tsb_vec3 *wo, kblock *b, double *rho)
 {
     const double c = kc->c, tiny = 1e-100, big = 1e100;
+    const double k2 = (c / TSB_DEG) * (c / TSB_DEG); /* k per radian, squared */
     const int masking = kc->masking;
     for (int j = 0; j < nb; ++j) { /* to structure of arrays */
         b->v[0][j] = wi[j].x;
@@ -82,36 +83,45 @@ static void kernel(const kconst *kc, int nb, const tsb_vec3 *wi,
         b->v[4][j] = wo[j].y;
         b->v[5][j] = wo[j].z;
     }
+    /* & not &&: no branches, so that the loop vectorizes */
     TSB_SIMD
     for (int j = 0; j < nb; ++j) {
         double ix = b->v[0][j], iy = b->v[1][j], iz = b->v[2][j];
         double ox = b->v[3][j], oy = b->v[4][j], oz = b->v[5][j];
         double li = sqrt(ix * ix + iy * iy + iz * iz);
         double lo = sqrt(ox * ox + oy * oy + oz * oz);
-        int good = li > tiny & li < big & lo > tiny & lo < big;
+        int good = (li > tiny) & (li < big) & (lo > tiny) & (lo < big);
         ix /= li; iy /= li; iz /= li;
         ox /= lo; oy /= lo; oz /= lo;
-        int below = good & (iz < -tiny || oz < -tiny);
-        good = good & iz > tiny & oz > tiny;
+        int below = good & ((iz < -tiny) | (oz < -tiny));
+        good = good & (iz > tiny) & (oz > tiny);
         double sx = ix + ox, sy = iy + oy, sz = iz + oz;
         double dx = ox - ix, dy = oy - iy, dz = oz - iz;
         double ss = sx * sx + sy * sy + sz * sz;
         double sxy = sx * sx + sy * sy;
         double dd = dx * dx + dy * dy + dz * dz;
-        good = good & ss > 1e-100;
+        /* w_i ~ -w_o: s cancels, and the last bits of the unit vectors (sqrt
+         * here, hypot in tsb_eval) become relative errors of |s| */
+        good = good & (ss > 0.01);
         double ls = sqrt(ss), lxy = sqrt(sxy), r = sqrt(ss + dd);
         double cos_h = sz / ls, cos_d = ls / r;
-        double alpha_deg = atan2(lxy, sz) * (180.0 / TSB_PI);
+        double alpha_deg = atan2(lxy, sz) / TSB_DEG;
         double lo_c = iz < oz ? iz : oz, hi_c = iz < oz ? oz : iz;
         double m = 2.0 * cos_h / cos_d;
         double q = masking ? (m * lo_c >= 1.0 ? 1.0 / lo_c : m) / hi_c
                            : 1.0 / lo_c / hi_c;
         double t = c * alpha_deg, t2 = t * t;
-        good = good & t2 < 600.0 & q < 1e290;
+        good = good & (t2 < 600.0) & (q < 1e290);
         double D = exp(-t2);
         b->cos_d[j] = good ? cos_d : 1.0;
         b->dq[j] = good ? D * q : 0.0;
-        b->t2[j] = t2;
+        /* the estimated relative difference from tsb_eval of the specular
+         * term: a few ulp in q, F and exp; alpha's own few ulp times 2 t^2
+         * in D; and the last bits of the unit vectors (sqrt here, hypot
+         * there), which reach s = w_i + w_o as an absolute error and alpha
+         * as ~8e-16 / |s| radians, that is 2 k^2 alpha 8e-16 / |s| in D */
+        b->err[j] = 2e-15 + 1e-15 / ls + 1e-15 * t2 +
+                    1.6e-15 * k2 * (alpha_deg * TSB_DEG) / ls;
         b->ok[j] = good;
         b->zero[j] = below;
     }
@@ -137,9 +147,7 @@ static void kernel(const kconst *kc, int nb, const tsb_vec3 *wi,
         for (int j = 0; j < nb; ++j) {
             double spec = s * F[j] * b->dq[j];
             double v = rd + spec;
-            /* the difference from tsb_eval: a few ulp in q, F and exp, and
-             * alpha's few ulp times 2 t^2 in D, in the specular part */
-            double err = spec * (2e-15 + 2e-15 * b->t2[j]);
+            double err = spec * b->err[j];
             int ok = b->ok[j] & (v <= 1e300) & (err <= 2e-14 * v);
             b->ok[j] = ok | b->zero[j];
             rho[3 * j + ch] = b->zero[j] ? 0.0 : v;

@@ -15,6 +15,7 @@ option(TSB_TESTS "Build the test suite" ON)
 option(TSB_OPENMP "Use OpenMP when the compiler has it" ON)
 option(TSB_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
 option(TSB_FUZZ "Build the libFuzzer targets (clang; implies TSB_SANITIZE)" OFF)
+option(TSB_EXAMPLES "Build the examples (examples/)" ON)
 
 # Sanitizers apply to every target (library, program, tests), so they are
 # set before any target is made. Any report stops the program: a test that
@@ -229,4 +230,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tsbrdfConfig.cmake
 if(TSB_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(TSB_EXAMPLES)
+  add_subdirectory(examples)
 endif()

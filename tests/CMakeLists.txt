@@ -106,3 +106,10 @@ add_test(NAME api_exports COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/api_exports.sh
 add_test(NAME same_outputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tool/same_outputs.sh
   $<TARGET_FILE:tsbrdf_cli> ${CMAKE_CURRENT_SOURCE_DIR}/tool/same_outputs.sums)
 set_tests_properties(same_outputs PROPERTIES TIMEOUT 300)
+
+# batch_speed: tsb_eval, tsb_eval_n and tsb_sample_dir per second on one
+# thread (a program, not a test; docs/performance.md).
+add_executable(batch_speed bench/batch_speed.c)
+target_compile_options(batch_speed PRIVATE ${TSB_WARNINGS})
+target_compile_definitions(batch_speed PRIVATE _POSIX_C_SOURCE=200809L)
+target_link_libraries(batch_speed PRIVATE tsbrdf_static m)

@@ -82,7 +82,10 @@ static void lobes_of(const tsb_model *m, double cos_i, lobes *l)
 /* Unit vector, or 0 for a zero or non-finite one. */
 static int unit3(tsb_vec3 v, double o[3])
 {
-    double l = hypot(hypot(v.x, v.y), v.z);
+    /* sqrt of the sum of squares where that cannot overflow or lose digits
+     * to underflow (the common case, and 4 times cheaper), hypot beyond */
+    double ss = v.x * v.x + v.y * v.y + v.z * v.z;
+    double l = ss > 1e-280 && ss < 1e280 ? sqrt(ss) : hypot(hypot(v.x, v.y), v.z);
     if (!isfinite(l) || !(l > 0.0)) return 0;
     o[0] = v.x / l;
     o[1] = v.y / l;

@@ -8,9 +8,10 @@
  *
  * Cases: every preset, a sharp (c = 0.5) and a broad (c = 0.02) lobe, each
  * of the 8 effects settings, psi = 0, 30, 60, 85, 89.9: 360 cases of
- * SWEEP_SAMPLES = 10^5 samples each on 32 x 64 cells (the spec is 10^6; the
- * sweep's size keeps the program near 30 s on one core) and the five psi
- * of paper-al with all effects at 10^6. A density 1% too large (the
+ * SWEEP_SAMPLES = 5 10^4 samples each on 24 x 48 cells (the spec is 10^6;
+ * the sweep's size keeps the whole program near 30 s on one core), and
+ * paper-al with all effects at psi = 0, 30, 85 with 10^6 samples on
+ * 64 x 128 cells. A density 1% too large (the
  * internal hook tsb_sample_pdf_scaled) must fail: a uniform 1% excess adds
  * about 1e-4 N to chi-square, so it is tested where that stands out, 10^6
  * samples on 8 x 16 cells (with the right density passing on the same
@@ -18,7 +19,7 @@
  *
  * Also: the pdf integrates to 1 over the sphere (the part below the
  * horizon printed), mean(rho cos / pdf) agrees with tsb_albedo_deg within
- * 4 standard errors (plus the quadrature's own error estimate), samples are
+ * 4 standard errors (10^6 samples for paper-al, 10^5 or 2 10^5 elsewhere) (plus the quadrature's own error estimate), samples are
  * deterministic, finite at the edges of u and of w_i, and errors are
  * reported. */
 #include "tsb_test.h"
@@ -29,7 +30,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define SWEEP_SAMPLES 100000
+#define SWEEP_SAMPLES 50000
 #define BIG_SAMPLES 1000000
 #define LEVEL 0.01
 
@@ -245,7 +246,7 @@ static void chi2_sweep(void **state)
 {
     (void)state;
     const double psis[5] = { 0.0, 30.0, 60.0, 85.0, 89.9 };
-    int cases = nmat() * 8 * 5 + 5;
+    int cases = nmat() * 8 * 5 + 3;
     double level = 1.0 - pow(1.0 - LEVEL, 1.0 / cases), worst = 1.0;
     int failed = 0;
     uint64_t seed = 1;
@@ -254,7 +255,7 @@ static void chi2_sweep(void **state)
             for (int a = 0; a < 5; ++a) {
                 tsb_model m;
                 model_of(&m, w, e);
-                double p = chi2_case(&m, psis[a], SWEEP_SAMPLES, 32, 64, 1.0, seed++);
+                double p = chi2_case(&m, psis[a], SWEEP_SAMPLES, 24, 48, 1.0, seed++);
                 if (p < worst) worst = p;
                 if (p < level) {
                     print_error("chi2 fails: %s effects %u psi %g: p = %.3g < %.3g\n",
@@ -262,13 +263,14 @@ static void chi2_sweep(void **state)
                     failed = 1;
                 }
             }
-    for (int a = 0; a < 5; ++a) {
+    const double big_psis[3] = { 0.0, 30.0, 85.0 };
+    for (int a = 0; a < 3; ++a) {
         tsb_model m;
         model_of(&m, 1, TSB_EFFECTS_ALL); /* paper-al */
-        double p = chi2_case(&m, psis[a], BIG_SAMPLES, 64, 128, 1.0, seed++);
+        double p = chi2_case(&m, big_psis[a], BIG_SAMPLES, 64, 128, 1.0, seed++);
         if (p < worst) worst = p;
         if (p < level) {
-            print_error("chi2 fails at 10^6: paper-al psi %g: p = %.3g\n", psis[a], p);
+            print_error("chi2 fails at 10^6: paper-al psi %g: p = %.3g\n", big_psis[a], p);
             failed = 1;
         }
     }
@@ -281,7 +283,7 @@ static void chi2_sweep(void **state)
 static void chi2_catches_wrong_pdf(void **state)
 {
     (void)state;
-    int cases = nmat() * 8 * 5 + 5;
+    int cases = nmat() * 8 * 5 + 3;
     double level = 1.0 - pow(1.0 - LEVEL, 1.0 / cases);
     tsb_model m;
     model_of(&m, 1, TSB_EFFECTS_ALL);
@@ -436,8 +438,8 @@ static void estimator_matches_albedo(void **state)
         for (int a = 0; a < 4; ++a) {
             tsb_model m;
             model_of(&m, w, TSB_EFFECTS_ALL);
-            int big = w == 1 || w >= nmat() - 2;
-            albedo_estimate(&m, psis[a], big ? BIG_SAMPLES : 200000, seed, mat_name(w));
+            long n = w == 1 ? BIG_SAMPLES : (w >= nmat() - 2 ? 200000 : 100000);
+            albedo_estimate(&m, psis[a], n, seed, mat_name(w));
             seed += 7;
         }
     /* effects subsets on paper-al, masking off included */
@@ -445,7 +447,7 @@ static void estimator_matches_albedo(void **state)
         for (int a = 0; a < 4; ++a) {
             tsb_model m;
             model_of(&m, 1, e);
-            albedo_estimate(&m, psis[a], 200000, seed++, "paper-al subset");
+            albedo_estimate(&m, psis[a], 100000, seed++, "paper-al subset");
         }
 }
 

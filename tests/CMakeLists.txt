@@ -126,3 +126,10 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(rgl_mitsuba PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
     ENVIRONMENT "${TSB_TEST_ENV}")
 endif()
+
+# batch_speed: tsb_eval, tsb_eval_n and tsb_sample_dir per second on one
+# thread (a program, not a test; docs/performance.md).
+add_executable(batch_speed bench/batch_speed.c)
+target_compile_options(batch_speed PRIVATE ${TSB_WARNINGS})
+target_compile_definitions(batch_speed PRIVATE _POSIX_C_SOURCE=200809L)
+target_link_libraries(batch_speed PRIVATE tsbrdf_static m)

@@ -110,8 +110,8 @@ struct cli_command {
 /* The subcommands (one file each), in the order 'tsbrdf --help' lists. */
 extern const cli_command cli_eval_command, cli_bake_command,
     cli_lookup_command, cli_lobes_command, cli_slice_command,
-    cli_info_command, cli_albedo_command, cli_plot_command,
-    cli_materials_command, cli_bench_command;
+    cli_info_command, cli_albedo_command, cli_sample_command,
+    cli_plot_command, cli_materials_command, cli_bench_command;
 
 /* Prints the full help of a command (help.c). */
 void cli_help_print(const cli_command *cmd, FILE *out);

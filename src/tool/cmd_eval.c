@@ -10,6 +10,7 @@
 typedef struct eval_opts {
     cli_base base;
     int ratio;       /* --ratio                          */
+    int pdf;         /* --pdf                            */
     int path;        /* --path: an index of paths[]      */
     tsb_model model;
 } eval_opts;
@@ -22,6 +23,10 @@ static const cli_opt eval_options[] = {
      .field = offsetof(eval_opts, ratio),
      .help = "print eq. 23, rho(PSI; THETA, PHI) / rho(PSI; PSI, 0)\n"
              "instead of rho (needs PSI < 90)"},
+    {.name = "--pdf", .type = CLI_FLAG, .field = offsetof(eval_opts, pdf),
+     .help = "append the density (per unit solid angle) with\n"
+             "which 'tsbrdf sample' draws THETA, PHI for PSI\n"
+             "(tsb_pdf), for multiple importance sampling"},
     {.name = "--path", .type = CLI_ENUM, .arg = "vector|paper",
      .names = paths, .field = offsetof(eval_opts, path),
      .help = "how G / (cos psi cos theta) is computed: 'vector',\n"
@@ -30,14 +35,15 @@ static const cli_opt eval_options[] = {
     CLI_OPT_END};
 
 static const cli_help help = {
-    "[MATERIAL OPTIONS] [--ratio] [--path vector|paper]\n"
+    "[MATERIAL OPTIONS] [--ratio] [--pdf] [--path vector|paper]\n"
     "                   [PSI THETA PHI]",
     "Prints the BRDF rho of the material (1/sr, without a cosine factor, "
     "eq. 12)\n"
     "for light from incidence angle PSI and viewing direction (THETA, PHI), "
     "all\n"
-    "in degrees, as one line 'R G B' with 17 significant digits. Any finite\n"
-    "angle is accepted; directions below the horizon give 0 0 0.\n\n" CLI_TRIPLES_HELP,
+    "in degrees, as one line 'R G B' with 17 significant digits (with --pdf\n"
+    "'R G B PDF'). Any finite angle is accepted; directions below the\n"
+    "horizon give 0 0 0.\n\n" CLI_TRIPLES_HELP,
     "  0  every triple was printed\n"
     "  1  a malformed line on standard input; a value with no finite limit\n"
     "     (masking off at a grazing direction); --ratio with PSI >= 90 or\n"
@@ -75,6 +81,24 @@ static int eval_one(void *p, const double a[3], long line)
                       ? " (the ratio of eq. 23 needs PSI < 90)"
                       : "");
         return CLI_FAIL;
+    }
+    if (e->pdf) {
+        double pdf;
+        tsb_vec3 w_i = tsb_dir_deg(a[0], 180.0), w_o = tsb_dir_deg(a[1], a[2]);
+        st = tsb_pdf(&e->model, w_i, w_o, &pdf);
+        /* light from below the horizon is never sampled: density 0 */
+        if (st == TSB_ERR_RANGE && !(w_i.z > 0.0)) {
+            pdf = 0.0;
+            st = TSB_OK;
+        }
+        if (st != TSB_OK) {
+            char where[160];
+            cli_triple_where(where, sizeof where, a, line);
+            cli_error(e->base.cmd, "%s: pdf: %s", where, tsb_strerror(st));
+            return CLI_FAIL;
+        }
+        printf("%.17g %.17g %.17g %.17g\n", rgb[0], rgb[1], rgb[2], pdf);
+        return ferror(stdout) ? CLI_FAIL : CLI_OK;
     }
     return cli_triple_print(rgb);
 }

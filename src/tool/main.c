@@ -17,8 +17,8 @@
 static const cli_command *const commands[] = {
     &cli_eval_command,      &cli_bake_command,  &cli_lookup_command,
     &cli_lobes_command,     &cli_slice_command, &cli_info_command,
-    &cli_albedo_command,    &cli_plot_command,  &cli_materials_command,
-    &cli_bench_command,
+    &cli_albedo_command,    &cli_sample_command, &cli_plot_command,
+    &cli_materials_command, &cli_bench_command,
 };
 #define COMMAND_COUNT (sizeof commands / sizeof commands[0])
 
@@ -39,17 +39,19 @@ static void print_usage(FILE *out)
           "       tsbrdf help COMMAND | tsbrdf --help | tsbrdf --version\n\n"
           "Evaluates the Torrance-Sparrow (1967) BRDF and writes it as "
           "the files\n"
-          "renderers and viewers read: MERL .binary tables (bake), "
-          "OpenEXR lobe\n"
-          "images and image slices (lobes, slice), SVG plots of the "
-          "paper's figures\n"
-          "(plot, and bench's report); or prints values (eval, lookup, "
-          "albedo, info,\n"
-          "materials). Angles are in degrees: PSI is the incidence angle, "
-          "THETA\n"
-          "and PHI the viewing direction (PHI = 0 on the specular side). "
-          "Any finite\n"
-          "angle is accepted; directions below the horizon give 0.\n\n"
+          "renderers and viewers read: MERL .binary tables and RGL .bsdf "
+          "files\n"
+          "(bake), OpenEXR lobe images and image slices (lobes, slice), "
+          "SVG plots of\n"
+          "the paper's figures (plot, and bench's report); or prints values "
+          "(eval,\n"
+          "lookup, albedo, info, sample, materials). Angles are in "
+          "degrees: PSI is\n"
+          "the incidence angle, THETA and PHI the viewing direction (PHI = "
+          "0 on the\n"
+          "specular side). Any finite angle is accepted; directions below "
+          "the\n"
+          "horizon give 0.\n\n"
           "Commands:\n",
           out);
     for (i = 0; i < COMMAND_COUNT; i++)

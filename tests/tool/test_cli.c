@@ -748,7 +748,7 @@ static void test_messages_quote_user_text(void **state)
         QUOTED(2, "plot", "--figure", t, "-o", out);
         QUOTED(1, "info", t);
         QUOTED(1, "lookup", t, "1", "2", "3");
-        QUOTED(1, "bake", "-o", i == 3 ? t : out);
+        QUOTED(1, "bake", "--format", "merl", "-o", i == 3 ? t : out);
 #undef QUOTED
     }
     {
@@ -1109,6 +1109,83 @@ static void test_bake_rgl(void **state)
     run_free(&r);
 }
 
+/* tsbrdf sample: 'THETA PHI PDF R G B' per line, deterministic for a seed,
+ * the pdf what eval --pdf gives for the same pair, and the estimator
+ * mean(R cos THETA / PDF) the albedo within 4 standard errors. */
+static void test_sample_command(void **state)
+{
+    run_result r, a, b, e;
+    (void)state;
+    RUN(&r, "sample");
+    assert_failed(&r, 2, "tsbrdf: sample: give --psi DEG");
+    run_free(&r);
+    RUN(&r, "sample", "--psi", "90");
+    assert_failed(&r, 2, "--psi");
+    run_free(&r);
+    RUN(&r, "sample", "--psi", "30", "-n", "0");
+    assert_failed(&r, 2, "-n");
+    run_free(&r);
+
+    RUN(&a, "sample", "--psi", "30", "-n", "2000", "--seed", "7");
+    RUN(&b, "sample", "--psi", "30", "--count=2000", "--seed", "7");
+    assert_ok(&a);
+    assert_ok(&b);
+    assert_string_equal(a.out, b.out);
+    run_free(&b);
+    RUN(&b, "sample", "--psi", "30", "-n", "2000", "--seed", "8");
+    assert_ok(&b);
+    assert_true(strcmp(a.out, b.out) != 0);
+    run_free(&b);
+
+    /* each line: six numbers; the pdf agrees with eval --pdf at the pair */
+    double sum = 0.0, sum2 = 0.0;
+    int lines = 0, checked = 0;
+    const char *p = a.out;
+    while (*p) {
+        double th, ph, pdf, rgb[3];
+        int used = 0;
+        assert_int_equal(sscanf(p, "%lf %lf %lf %lf %lf %lf%n", &th, &ph, &pdf,
+                                &rgb[0], &rgb[1], &rgb[2], &used), 6);
+        assert_true(pdf > 0.0 && isfinite(pdf));
+        double w = th < 90.0 ? rgb[0] * cos(th * M_PI / 180.0) / pdf : 0.0;
+        if (th >= 90.0) assert_true(rgb[0] == 0.0);
+        sum += w;
+        sum2 += w * w;
+        if (lines < 5) {
+            char t[32], f[32], got[4][64];
+            snprintf(t, sizeof t, "%.17g", th);
+            snprintf(f, sizeof f, "%.17g", ph);
+            RUN(&e, "eval", "--pdf", "30", t, f);
+            assert_ok(&e);
+            assert_int_equal(sscanf(e.out, "%63s %63s %63s %63s", got[0], got[1],
+                                    got[2], got[3]), 4);
+            assert_close(strtod(got[3], NULL), pdf, 1e-9, 0);
+            assert_close(strtod(got[0], NULL), rgb[0], 1e-9, 0);
+            run_free(&e);
+            ++checked;
+        }
+        ++lines;
+        p += used;
+        while (*p == '\n') ++p;
+    }
+    assert_int_equal(lines, 2000);
+    assert_int_equal(checked, 5);
+    double mean = sum / lines, se = sqrt((sum2 / lines - mean * mean) / lines);
+    RUN(&r, "albedo", "--psi", "30");
+    assert_ok(&r);
+    const char *row = strstr(r.out, "\n30 ");
+    assert_non_null(row);
+    double albedo = strtod(row + 4, NULL);
+    assert_true(fabs(mean - albedo) <= 4.0 * se);
+    run_free(&r);
+    run_free(&a);
+    /* eval --pdf for light from below the horizon: density 0 */
+    RUN(&r, "eval", "--pdf", "95", "30", "0");
+    assert_ok(&r);
+    assert_string_equal(r.out, "0 0 0 0\n");
+    run_free(&r);
+}
+
 static void test_bake_lookup_round_trip(void **state)
 {
     static const double angles[][3] = {
@@ -1394,6 +1471,7 @@ int main(void)
         T(test_bake_sigterm),
         T(test_bake_sigint_new_file),
         T(test_bake_rgl),
+        T(test_sample_command),
         T(test_bake_lookup_round_trip),
         T(test_lookup_stdin_and_horizon),
         T(test_lookup_usage),

@@ -19,7 +19,8 @@ static run_result csv_run, table_run;
 static const char *const tasks[] = {
     "G",          "rho",         "merl-lookup",       "merl-binmean",
     "merl-write", "merl-threads", "lobes-size",       "lobes-pixel",
-    "lobes-compression", "albedo", "effects-merl",    "effects-lobes"};
+    "lobes-compression", "albedo", "effects-merl",    "effects-lobes",
+    "rgl-bake"};
 #define NTASKS (sizeof tasks / sizeof tasks[0])
 
 static const char *const quick_rows[] = {
@@ -32,7 +33,8 @@ static const char *const quick_rows[] = {
     "lobes-compression,piz,", "albedo,16,",     "albedo,256,",
     "effects-merl,all on,", "effects-merl,fresnel off,",
     "effects-merl,masking off,", "effects-merl,diffuse off,",
-    "effects-lobes,all on,", "effects-lobes,diffuse off,"};
+    "effects-lobes,all on,", "effects-lobes,diffuse off,",
+    "rgl-bake,64x160,"};
 
 #define HEADER "task,setting,seconds,bytes,max_rel_err,rms_rel_err"
 

@@ -141,6 +141,14 @@ void bench_put_references(const bench *b)
              "effect out changes.",
              p->lobe_size);
     put_wrapped("effects-*", t);
+    if (has_task(b, "rgl-bake"))
+        put_wrapped("rgl-bake", "tsb_rgl_bake_file of an RGL .bsdf file at "
+                                "the default 64 theta_i nodes x a 160 x 160 "
+                                "grid, OpenMP's default threads, seconds of "
+                                "the whole bake and write; bytes: the file. "
+                                "No error: what a reader makes of the file is "
+                                "measured against Mitsuba 3 in "
+                                "docs/performance.md.");
 }
 
 /* The tasks that have errors, in table order, each one series. */

@@ -124,6 +124,7 @@ static const cli_help help = {
     "                the all-on table\n"
     "  effects-lobes the lobes write (N = 256) likewise, error vs the\n"
     "                all-on image\n"
+    "  rgl-bake      tsb_rgl_bake_file at 64x160 (the default): seconds, bytes\n"
     "The G, rho, lookup and albedo loops run on one thread; bakes and lobes\n"
     "use OpenMP's default threads. A default run takes about half a minute\n"
     "on two cores (the albedo reference alone about 20 s); SIGINT or\n"
@@ -182,7 +183,7 @@ static int count_rows(const bench_plan *p)
     n += p->nlobe_sizes + 2 + 3;         /* lobes-size, -pixel, -compr.  */
     for (k = 16; k <= p->albedo_max; k *= 2)
         n++;                             /* albedo                       */
-    return n + 4 + 4;                    /* effects-merl, effects-lobes  */
+    return n + 4 + 4 + 1;                /* effects-merl, -lobes; rgl-bake */
 }
 
 /* -v: what this run will measure. */
@@ -239,7 +240,8 @@ static int run(bench *b, const char *material)
         (rc = bench_task_lobes(b)) != CLI_OK ||
         (rc = bench_task_albedo(b)) != CLI_OK ||
         (rc = bench_task_effects_merl(b)) != CLI_OK ||
-        (rc = bench_task_effects_lobes(b)) != CLI_OK)
+        (rc = bench_task_effects_lobes(b)) != CLI_OK ||
+        (rc = bench_task_rgl(b)) != CLI_OK)
         goto done;
     cli_progress_end(b->progress, 1); /* before the references, on stdout */
     if (!p->csv)

@@ -12,7 +12,10 @@ set -eu
 
 here=$(cd "$(dirname "$0")" && pwd)
 build=${TSB_BUILD_DIR:-"$here/build"}
-packages="cmake make gcc libc6-dev pkg-config libopenexr-dev libcmocka-dev openexr groff-base"
+# python3, python3-venv (ensurepip) and libllvm19: the Mitsuba 3 test
+# (tests/io/rgl_mitsuba.py) makes a venv with PyPI's mitsuba, whose
+# llvm_ad_rgb variant (its chi2 sampling check) needs libLLVM 19.
+packages="cmake make gcc libc6-dev pkg-config libopenexr-dev libcmocka-dev openexr groff-base python3 python3-venv libllvm19"
 
 say() { printf 'setup.sh: %s\n' "$*" >&2; }
 

@@ -67,8 +67,8 @@ static int long_work(cli_base *b)
 int cli_streams_fail(const char *cmd)
 {
     /* With standard error unusable no message is possible. */
-    if (!ferror(stderr) && (fflush(stdout) != 0 || ferror(stdout)))
-        cli_error(cmd, "cannot write to standard output");
+    if (!ferror(stderr) && cli_stdout_flush() != 0)
+        cli_error(cmd, "cannot write to standard output: %s", cli_stdout_why());
     return CLI_FAIL;
 }
 

@@ -152,10 +152,10 @@ int main(int argc, char **argv)
     /* Data that did not reach stdout (a full disk, a closed pipe) is a
      * failure even if the command itself succeeded; so is a diagnostic
      * that could not be written (no message is then possible). */
-    if (fflush(stdout) != 0 || ferror(stdout)) {
+    if (cli_stdout_flush() != 0) {
         if (rc == CLI_OK)
             cli_error(name, "cannot write to standard output: %s",
-                      strerror(errno));
+                      cli_stdout_why());
         if (rc == CLI_OK)
             rc = CLI_FAIL;
     }

@@ -1,6 +1,8 @@
 /* signals.c - the interrupt flag of long commands (see signals.h). */
 #include "signals.h"
 
+#include <errno.h>
+
 #include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -81,11 +83,32 @@ int cli_interrupted(void)
     return got_signal;
 }
 
+/* The errno of the first failed write to stdout seen (0: none yet): by
+ * the end of the run errno is long overwritten, and the one message must
+ * name this write's reason. */
+static int stdout_errno;
+
+static int note_stdout(int failed)
+{
+    if (failed && stdout_errno == 0) stdout_errno = errno ? errno : EIO;
+    return failed;
+}
+
+int cli_stdout_flush(void)
+{
+    return note_stdout(fflush(stdout) != 0 || ferror(stdout)) ? -1 : 0;
+}
+
+const char *cli_stdout_why(void)
+{
+    return strerror(stdout_errno ? stdout_errno : EIO);
+}
+
 int cli_streams_failed(void)
 {
     /* stderr is unbuffered: its error flag is set by the write that
      * failed. stdout is flushed to find out. */
-    int out = fflush(stdout) != 0 || ferror(stdout);
+    int out = cli_stdout_flush() != 0;
     return out || ferror(stderr);
 }
 
@@ -93,7 +116,7 @@ int cli_progress_cancel(void *user, double fraction)
 {
     (void)user;
     (void)fraction;
-    return got_signal != 0 || ferror(stderr) || ferror(stdout);
+    return got_signal != 0 || ferror(stderr) || note_stdout(ferror(stdout) != 0);
 }
 
 void cli_signals_reraise(void)

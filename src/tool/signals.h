@@ -37,6 +37,12 @@ int cli_progress_cancel(void *user, double fraction);
  * (flushes stdout first): the run has then failed. */
 int cli_streams_failed(void);
 
+/* fflush(stdout): 0, or -1 when stdout failed now or before; the errno of
+ * the first failure is kept for cli_stdout_why(), the text every "cannot
+ * write to standard output" message gives. */
+int cli_stdout_flush(void);
+const char *cli_stdout_why(void);
+
 /* If a signal arrived: puts back its default action and raises it again
  * (the process ends by it); else returns. */
 void cli_signals_reraise(void);

@@ -162,8 +162,8 @@ void bench_flush_stdout(bench *b)
 {
     /* The errno of the write that failed, kept: by the end of the run it
      * is long overwritten, and the message must name this one. */
-    if (fflush(stdout) != 0 && b->out_errno == 0)
-        b->out_errno = errno ? errno : EIO;
+    if (cli_stdout_flush() != 0 && b->out_errno == 0)
+        b->out_errno = EIO; /* the reason: cli_stdout_why() */
 }
 
 /* Adds and prints a row of seconds, bytes and errors (e may be NULL). */

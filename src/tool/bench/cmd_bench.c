@@ -17,6 +17,7 @@
 #include "cli.h"
 
 #include "driver.h"
+#include "signals.h"
 
 #include <tsbrdf.h>
 
@@ -259,7 +260,7 @@ static int run(bench *b, const char *material)
          * so that the program's last check of stdout does not say it a
          * second time with whatever errno is left by then. */
         cli_error(b->cmd, "cannot write to standard output: %s",
-                  strerror(b->out_errno ? b->out_errno : EIO));
+                  cli_stdout_why());
         rc = CLI_FAIL;
     }
     if (b->out_errno != 0)

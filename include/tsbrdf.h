@@ -655,8 +655,9 @@ TSB_API tsb_status tsb_slice_pixel(const tsb_model *model, double phi_d_deg,
  * existing file is unchanged. Header attributes record the model, every
  * parameter with its unit, the effects, the parameterization, psi and the
  * tool's version (formats/exr-lobes.md). FLOAT stores each value rounded
- * to the nearest float, HALF rounded once to the nearest half (from 65520
- * up: +inf). Memory is a few chunks per thread, whatever count.
+ * to the nearest float, HALF rounded once to the nearest half; a value
+ * beyond the type's range holds its largest finite value (65504 for half),
+ * never inf. Memory is a few chunks per thread, whatever count.
  * Errors, each with its detail in diag: TSB_ERR_RANGE before anything is
  * created (an angle out of range or given twice, two angles whose part
  * names print alike with %g, count outside 1 .. TSB_EXR_MAX_PARTS, an

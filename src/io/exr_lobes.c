@@ -71,14 +71,17 @@ static const char *const channel_names[4] = { "R", "G", "B", "A" };
 /* Pixel values as stored.                                             */
 /* ------------------------------------------------------------------ */
 
-/* A double as the nearest float (ties to even), +-inf beyond the largest
- * float plus half an ulp: what an IEEE conversion gives, without relying on
- * the undefined behaviour of C's conversion out of range. */
+/* A double as the nearest float (ties to even), and the largest float
+ * for a finite value beyond it (where an IEEE conversion would give inf:
+ * a file holds the largest finite value of its type there, as rho is never
+ * inf), without relying on the undefined behaviour of C's conversion out
+ * of range. */
 static float to_float(double v)
 {
     const double limit = 0x1.ffffffp127; /* FLT_MAX + half an ulp */
-    if (v >= limit) return INFINITY;
-    if (v <= -limit) return -INFINITY;
+    if (isinf(v)) return (float)v;
+    if (v >= limit) return FLT_MAX;
+    if (v <= -limit) return -FLT_MAX;
     return (float)v;
 }
 

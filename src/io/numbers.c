@@ -68,7 +68,11 @@ uint16_t tsb_half_from_double(double v)
     uint16_t sign = signbit(v) ? 0x8000u : 0u;
     double a = fabs(v);
     if (isnan(v)) return 0x7e00u;
-    if (a >= 65520.0) return (uint16_t)(sign | 0x7c00u);
+    /* beyond the largest half (65504, and what rounds to inf): the
+     * largest half, as every file holds the largest finite value of its
+     * type for a value beyond it (rho itself is never inf) */
+    if (isinf(v)) return (uint16_t)(sign | 0x7c00u);
+    if (a >= 65520.0) return (uint16_t)(sign | 0x7bffu);
     if (a < 0x1p-14) /* subnormal: units of 2^-24, exact scaling */
         return (uint16_t)(sign | (uint16_t)round_even(a * 0x1p24));
     int e;

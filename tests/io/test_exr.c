@@ -370,8 +370,8 @@ static double stored(double v, exr_pixel_type_t type)
 static void assert_nearest_half(uint32_t h, double v)
 {
     double got = half_to_double(h);
-    if (v >= 65520.0) {
-        assert_true(isinf(got) && got > 0);
+    if (v >= 65520.0) { /* beyond the largest half: the largest half */
+        assert_true(got == 65504.0);
         return;
     }
     assert_true(isfinite(got));
@@ -578,7 +578,8 @@ static void test_paper_path_file(void **state)
 }
 
 /* HALF: the nearest half of each value, one rounding from the double;
- * values beyond the largest half become +inf (a large specular level). */
+ * values beyond the largest half hold the largest half, 65504 (a large
+ * specular level): a file never holds inf, as rho never is. */
 static void test_lobes_half_file(void **state)
 {
     fixture *f = *state;
@@ -600,19 +601,21 @@ static void test_lobes_half_file(void **state)
     assert_int_equal(tsb_lobes_write(&m, psi, 2, &o, f->out, NULL), TSB_OK);
     exr_file_read(f->out, &d);
     check_pixels(&d, &m, psi, 0, 48, 48, 0, EXR_PIXEL_HALF);
-    int inf = 0, finite_big = 0, subnormal = 0;
+    int inf = 0, clipped = 0, finite_big = 0, subnormal = 0;
     for (int p = 0; p < 2; ++p) {
         const exr_part_data *q = &d.parts[p];
         int r = exr_channel(q, "R"), b = exr_channel(q, "B");
         for (size_t i = 0; i < 48u * 48u; ++i) {
             double v = exr_value(q, r, i);
             if (isinf(v)) inf++;
+            if (v == 65504.0) clipped++;
             else if (v > 1000.0) finite_big++;
             uint32_t hb = q->bits[b][i];
             if (hb != 0 && (hb & 0x7c00u) == 0) subnormal++;
         }
     }
-    assert_true(inf > 0);
+    assert_int_equal(inf, 0);
+    assert_true(clipped > 0);
     assert_true(finite_big > 0);
     assert_true(subnormal > 0);
     exr_file_free(&d);

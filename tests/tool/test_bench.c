@@ -22,7 +22,7 @@ static const char *const tasks[] = {
     "G",          "rho",         "merl-lookup",       "merl-binmean",
     "merl-write", "merl-threads", "lobes-size",       "lobes-pixel",
     "lobes-compression", "albedo", "effects-merl",    "effects-lobes",
-    "rgl-bake"};
+    "rgl-bake",   "batch"};
 #define NTASKS (sizeof tasks / sizeof tasks[0])
 
 static const char *const quick_rows[] = {
@@ -36,7 +36,8 @@ static const char *const quick_rows[] = {
     "effects-merl,all on,", "effects-merl,fresnel off,",
     "effects-merl,masking off,", "effects-merl,diffuse off,",
     "effects-lobes,all on,", "effects-lobes,diffuse off,",
-    "rgl-bake,64x160,"};
+    "rgl-bake,64x160,", "batch,tsb_eval,", "batch,tsb_eval_n,",
+    "batch,tsb_sample_dir,"};
 
 #define HEADER "task,setting,seconds,bytes,max_rel_err,rms_rel_err"
 

@@ -1,6 +1,6 @@
 /* bench.h - what the files of "tsbrdf bench" share (cmd_bench.c is the
  * command; bench_run.c the rows, timing and temporary files; bench_paths.c,
- * bench_merl.c, bench_lobes.c, bench_effects.c, bench_rgl.c the tasks; bench_report.c
+ * bench_merl.c, bench_lobes.c, bench_effects.c, bench_rgl.c, bench_batch.c the tasks; bench_report.c
  * the references text and the plot). */
 #ifndef TSB_CLI_BENCH_H
 #define TSB_CLI_BENCH_H
@@ -126,6 +126,7 @@ int bench_task_albedo(bench *b);
 int bench_task_effects_merl(bench *b);
 int bench_task_effects_lobes(bench *b);
 int bench_task_rgl(bench *b);
+int bench_task_batch(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo);
 void bench_put_references(const bench *b);
 int bench_write_plot(bench *b, const char *material);
 int bench_plot_target_ok(const char *cmd, const char *path);

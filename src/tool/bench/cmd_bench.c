@@ -126,6 +126,9 @@ static const cli_help help = {
     "  effects-lobes the lobes write (N = 256) likewise, error vs the\n"
     "                all-on image\n"
     "  rgl-bake      tsb_rgl_bake_file at 64x160 (the default): seconds, bytes\n"
+    "  batch         tsb_eval, tsb_eval_n and tsb_sample_dir at the lookup\n"
+    "                pairs, seconds per 10^6 on one thread; tsb_eval_n's\n"
+    "                error vs tsb_eval\n"
     "The G, rho, lookup and albedo loops run on one thread; bakes and lobes\n"
     "use OpenMP's default threads. A default run takes about a minute on\n"
     "two idle cores (44 s measured; longer when they are busy) and --quick\n"
@@ -188,7 +191,8 @@ static int count_rows(const bench_plan *p)
     n += p->nlobe_sizes + 2 + 3;         /* lobes-size, -pixel, -compr.  */
     for (k = 16; k <= p->albedo_max; k *= 2)
         n++;                             /* albedo                       */
-    return n + 4 + 4 + 1;                /* effects-merl, -lobes; rgl-bake */
+    return n + 4 + 4 + 1 + 3;            /* effects-merl, -lobes; rgl-bake;
+                                            batch                        */
 }
 
 /* -v: what this run will measure. */
@@ -246,7 +250,8 @@ static int run(bench *b, const char *material)
         (rc = bench_task_albedo(b)) != CLI_OK ||
         (rc = bench_task_effects_merl(b)) != CLI_OK ||
         (rc = bench_task_effects_lobes(b)) != CLI_OK ||
-        (rc = bench_task_rgl(b)) != CLI_OK)
+        (rc = bench_task_rgl(b)) != CLI_OK ||
+        (rc = bench_task_batch(b, wi, wo)) != CLI_OK)
         goto done;
     cli_progress_end(b->progress, 1); /* before the references, on stdout */
     if (!p->csv)

@@ -30,7 +30,8 @@ function(tsb_test name src)
   target_compile_options(${name} PRIVATE ${TSB_WARNINGS})
   target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L
     TSB_CLI_PATH="$<TARGET_FILE:tsbrdf_cli>"
-    TSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    TSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TSB_HAVE_OPENMP=$<BOOL:${OpenMP_C_FOUND}>)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # OpenEXRCore too: the EXR tests write and read files of their own with
   # OpenEXR's C API (its imported target makes its headers system headers).

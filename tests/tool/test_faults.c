@@ -623,6 +623,10 @@ static void test_closed_stdout_stdin(void **state)
     run_free(&r);
 }
 
+#ifndef TSB_HAVE_OPENMP
+#define TSB_HAVE_OPENMP 0
+#endif
+
 /* ------------------------------------------------------------------ */
 /* Threads that cannot be created.                                      */
 /* ------------------------------------------------------------------ */
@@ -647,6 +651,14 @@ static void thread_limit_case(fixture *f, const char *cmd,
         fail();
     }
     assert_int_equal(count_named(f->dir, ".tmp."), 0);
+#if !TSB_HAVE_OPENMP
+    /* a build without OpenMP runs on one thread whatever --threads says:
+     * nothing to create, so it just works */
+    assert_int_equal(r.status, 0);
+    assert_int_equal(count_entries(f->dir), 1);
+    run_free(&r);
+    return;
+#endif
     if (r.status == 0) {
         assert_contains(r.err, "threads: only ");
         assert_int_equal(count_entries(f->dir), 1);

@@ -1186,6 +1186,35 @@ static void test_sample_command(void **state)
     run_free(&r);
 }
 
+/* Through the program: a pair just above the horizon whose MERL bin
+ * straddles it reads the model (not 0) by default, and 0 with --horizon
+ * points, the rule before (psi = 86.11, theta = 89.92: bin centre below). */
+static void test_bake_horizon_rule(void **state)
+{
+    fixture *f = *state;
+    char pts[700];
+    run_result r;
+    double got[3];
+
+    snprintf(pts, sizeof pts, "%s/points.binary", f->dir);
+    RUN(&r, "bake", "--horizon", "points", "-o", pts);
+    assert_ok(&r);
+    run_free(&r);
+    RUN(&r, "lookup", table_path, "86.11", "89.92", "0");
+    assert_ok(&r);
+    parse_rgb(r.out, got);
+    assert_true(got[0] > 1.0 && got[1] > 1.0 && got[2] > 1.0);
+    run_free(&r);
+    RUN(&r, "lookup", pts, "86.11", "89.92", "0");
+    assert_ok(&r);
+    assert_string_equal(r.out, "0 0 0\n");
+    run_free(&r);
+    RUN(&r, "bake", "--horizon", "above", "--format", "rgl", "-o", pts);
+    assert_failed(&r, 2, "--horizon is for --format merl");
+    run_free(&r);
+    remove(pts);
+}
+
 static void test_bake_lookup_round_trip(void **state)
 {
     static const double angles[][3] = {
@@ -1471,6 +1500,7 @@ int main(void)
         T(test_bake_sigterm),
         T(test_bake_sigint_new_file),
         T(test_bake_rgl),
+        T(test_bake_horizon_rule),
         T(test_sample_command),
         T(test_bake_lookup_round_trip),
         T(test_lookup_stdin_and_horizon),

@@ -478,6 +478,38 @@ static void test_single_and_multi_part(void **state)
     }
 }
 
+/* Through the program: the A mask of the slices at phi_d = 0 and 180 is
+ * what formats/exr-lobes.md says a reader recomputes from the angles
+ * (s = theta_h + theta_d in binary64: A = 1 iff s < 90 at 0, s <= 90 at
+ * 180), on a 90 x 90 grid whose centres land on the edge s = 90. */
+static void test_slice_edge_mask(void **state)
+{
+    fixture *f = *state;
+    run_result r;
+    exr_file_data d;
+    RUN(&r, "slice", "--phi-d", "0,180", "--size", "90", "-o", f->out);
+    assert_ok(&r);
+    run_free(&r);
+    exr_file_read(f->out, &d);
+    assert_int_equal(d.part_count, 2);
+    int on_edge = 0;
+    for (int p = 0; p < 2; ++p) {
+        const exr_part_data *q = &d.parts[p];
+        int a = exr_channel(q, "A");
+        assert_true(a >= 0);
+        for (int y = 0; y < 90; ++y)
+            for (int x = 0; x < 90; ++x) {
+                double th = (x + 0.5) / 90 * 90.0, td = (y + 0.5) / 90 * 90.0;
+                double sum = th + td;
+                int want = p == 0 ? sum < 90.0 : sum <= 90.0;
+                on_edge += sum == 90.0;
+                assert_true(exr_value(q, a, (size_t)y * 90 + (size_t)x) == (want ? 1.0 : 0.0));
+            }
+    }
+    assert_true(on_edge > 10);
+    exr_file_free(&d);
+}
+
 static void test_help(void **state)
 {
     static const char *const lobes[] = { "-o", "--psi", "--size", "--half", "--compression",
@@ -522,6 +554,7 @@ int main(void)
         T(test_sigterm_new_file),
         T(test_cpp_readers_accept),
         T(test_single_and_multi_part),
+        T(test_slice_edge_mask),
         T(test_help),
     };
     signal(SIGPIPE, SIG_IGN);

@@ -4,6 +4,7 @@
 #include "cli.h"
 
 #include "driver.h"
+#include "rng.h"
 
 #include <tsbrdf.h>
 
@@ -51,21 +52,6 @@ static const cli_help help = {
     "  2  a usage error: --psi missing or out of range, a bad option",
     CLI_VERBOSE_MATERIAL("sample")};
 
-/* splitmix64 (Steele, Lea, Flood 2014): 64 bits per call. */
-static uint64_t splitmix64(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9e3779b97f4a7c15u);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
-    return z ^ (z >> 31);
-}
-
-/* A double uniform in [0, 1): the top 53 bits. */
-static double unit(uint64_t *s)
-{
-    return (double)(splitmix64(s) >> 11) * (1.0 / 9007199254740992.0);
-}
-
 static void init(cli_base *b)
 {
     sample_opts *o = (sample_opts *)b;
@@ -83,9 +69,9 @@ static int run(cli_base *b)
         return cli_usage(b->cmd, "--psi: %.17g is not in [0, 90)", o->psi);
     if ((rc = cli_model(b, TSB_PATH_VECTOR, &o->model)) != CLI_OK) return rc;
     tsb_vec3 w_i = tsb_dir_deg(o->psi, 180.0);
-    uint64_t state = (uint64_t)o->seed;
+    cli_rng rng = { (uint64_t)o->seed };
     for (int n = 0; n < o->count; ++n) {
-        double u1 = unit(&state), u2 = unit(&state), u3 = unit(&state);
+        double u1 = cli_rng_unit(&rng), u2 = cli_rng_unit(&rng), u3 = cli_rng_unit(&rng);
         double pdf, rho[TSB_CHANNELS], psi, theta, phi;
         tsb_vec3 w_o;
         tsb_status st = tsb_sample_dir(&o->model, w_i, u1, u2, u3, &w_o, &pdf, rho);

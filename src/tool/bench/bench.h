@@ -6,6 +6,7 @@
 #define TSB_CLI_BENCH_H
 
 #include "cli.h"
+#include "rng.h"
 #include "progress.h"
 
 #include <tsbrdf.h>
@@ -30,9 +31,7 @@
 /* The lobes' incidence angles: tsbrdf lobes' default (the paper's Fig. 2). */
 extern const double bench_lobe_psi[BENCH_LOBE_PSI_COUNT];
 
-typedef struct rng {
-    uint64_t s;
-} rng;
+typedef cli_rng rng; /* rng.h */
 
 typedef struct err_acc {
     double max, sum2;
@@ -91,8 +90,6 @@ typedef struct merl_bin {
 
 double bench_now(void);
 double bench_median(double *v, int n);
-uint64_t bench_rng_u64(rng *r);
-double bench_rng_unit(rng *r);
 tsb_vec3 bench_rng_hemisphere(rng *r);
 void bench_err_add(err_acc *e, double value, long double ref);
 void bench_set_errors(bench_row *r, const err_acc *e);

@@ -52,8 +52,8 @@ int bench_task_batch(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
         for (i = 0; i < n; i++) {
             tsb_vec3 w;
             double pdf, rho[TSB_CHANNELS];
-            double u1 = bench_rng_unit(&g), u2 = bench_rng_unit(&g),
-                   u3 = bench_rng_unit(&g);
+            double u1 = cli_rng_unit(&g), u2 = cli_rng_unit(&g),
+                   u3 = cli_rng_unit(&g);
             if (tsb_sample_dir(&b->model, wi[i], u1, u2, u3, &w, &pdf, rho) == TSB_OK)
                 sink += pdf;
         }

@@ -85,8 +85,8 @@ static int lobe_errors(bench *b, int size, double (*store)(double),
         for (i = 0; i < b->plan->lobe_points; i++) {
             int tries;
             for (tries = 0; tries < 10000; tries++) {
-                double rad = sqrt(bench_rng_unit(&r));
-                double ang = 2.0 * M_PI * bench_rng_unit(&r);
+                double rad = sqrt(cli_rng_unit(&r));
+                double ang = 2.0 * M_PI * cli_rng_unit(&r);
                 double u = rad * cos(ang), v = rad * sin(ang);
                 double fx = (u + 1.0) * size / 2.0 - 0.5;
                 double fy = (1.0 - v) * size / 2.0 - 0.5;

@@ -82,9 +82,9 @@ static int bin_means(bench *b, merl_bin *bins)
         merl_bin *bin = &bins[q];
         double acc[TSB_CHANNELS] = {0.0, 0.0, 0.0};
         long above = 0;
-        int i = (int)(bench_rng_u64(&r) % TSB_MERL_THETA_H);
-        int j = (int)(bench_rng_u64(&r) % TSB_MERL_THETA_D);
-        int k = (int)(bench_rng_u64(&r) % TSB_MERL_PHI_D);
+        int i = (int)(cli_rng_u64(&r) % TSB_MERL_THETA_H);
+        int j = (int)(cli_rng_u64(&r) % TSB_MERL_THETA_D);
+        int k = (int)(cli_rng_u64(&r) % TSB_MERL_PHI_D);
         int sa, sb, sc, c;
 
         if (bench_stopped())

@@ -40,27 +40,11 @@ double bench_median(double *v, int n)
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-/* splitmix64 (as tests/tsb_test.h): the same points on every machine. */
-
-uint64_t bench_rng_u64(rng *r)
-{
-    uint64_t z = (r->s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-
-/* Uniform in [0, 1). */
-double bench_rng_unit(rng *r)
-{
-    return (double)(bench_rng_u64(r) >> 11) * (1.0 / 9007199254740992.0);
-}
-
 /* Uniform in solid angle over the upper hemisphere: cos theta uniform in
  * [0, 1), phi uniform in [0, 2 pi). */
 tsb_vec3 bench_rng_hemisphere(rng *r)
 {
-    double c = bench_rng_unit(r), ph = 2.0 * M_PI * bench_rng_unit(r);
+    double c = cli_rng_unit(r), ph = 2.0 * M_PI * cli_rng_unit(r);
     double s = sqrt(fmax(0.0, 1.0 - c * c));
     tsb_vec3 w;
     w.x = s * cos(ph);

@@ -2,25 +2,24 @@
  * several at a time.
  *
  * Pairs go through in blocks of BLOCK, structure of arrays: one loop forms
- * the geometry of every pair of the block (unit vectors, half vector,
- * alpha, psi', q = G / (cos psi cos th), D q), one loop per distinct (n, k)
- * the Fresnel factor (the body of tsb_fresnel itself, fresnel.h), one loop
- * the sum rho_d + s F D q. The loops are written for the vectorizer: no
- * calls but sqrt, atan2 and exp (glibc's libmvec has their vector forms,
- * declared here as OpenMP simd functions; -fopenmp-simd, no threads), no
- * branches but selects. The kernel is compiled for AVX-512, AVX2 and the
- * baseline, and the processor picks one at run time (target_clones).
+ * the geometry of every pair of the block and D q (tsb_fast_pair, fast.h,
+ * the fast path tsb_eval() itself takes first), one loop per distinct
+ * (n, k) the Fresnel factor, one loop the sum rho_d + s F D q and the
+ * check of each pair's error bound. The loops are written for the
+ * vectorizer: no calls but sqrt, atan2 and exp (glibc's libmvec has their
+ * vector forms, declared here as OpenMP simd functions; -fopenmp-simd, no
+ * threads), no branches but selects. The kernel is compiled for AVX-512,
+ * AVX2 and the baseline, and the processor picks one at run time
+ * (target_clones).
  *
  * The vector forms of atan2 and exp are within 4 ulp, not within one as
- * the scalar ones, and alpha's error reaches D multiplied by 2 (c alpha)^2.
- * So each pair carries an estimate of its difference from tsb_eval, and
- * every pair whose estimate exceeds 2e-14 relative in a channel, or that
- * needs tsb_eval's care (a direction near the horizon or below ~1e-100 or
- * above ~1e100 in length, |w_i + w_o| < 0.1, D near the bottom of the range,
- * q near overflow, masking off at grazing), is evaluated again by tsb_eval
- * itself. */
+ * the scalar ones; the bound of fast.h allows for that. Every pair the
+ * fast path does not hold for (its bound above TSB_FAST_TOL, or a place
+ * that needs the careful path: a direction near the horizon or below
+ * ~1e-100 or above ~1e100 in length, |w_i + w_o| < 0.1, D near the bottom
+ * of the range, q near overflow) is evaluated again by tsb_eval() along
+ * the careful path. */
 #include "core.h"
-#include "fresnel.h"
 
 #include <math.h>
 #include <string.h>
@@ -32,6 +31,9 @@
 __attribute__((simd("notinbranch"))) double exp(double);
 __attribute__((simd("notinbranch"))) double atan2(double, double);
 #endif
+
+#include "fast.h"
+#include "fresnel.h"
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
     !defined(TSB_NO_CLONES)
@@ -46,112 +48,88 @@ __attribute__((simd("notinbranch"))) double atan2(double, double);
 #define TSB_SIMD
 #endif
 
-#define BLOCK 256
+#define BLOCK 128
 
 /* What the kernel needs of the model, flat. */
 typedef struct kconst {
-    double c;                  /* per degree                            */
+    double k2;                 /* (c per radian)^2                      */
     int masking, diffuse, fresnel;
     int src[TSB_CHANNELS];     /* fresnel_src                           */
+    int fast_f[TSB_CHANNELS];  /* tsb_fast_fresnel_ok                   */
     double n[TSB_CHANNELS], k[TSB_CHANNELS];
     double s[TSB_CHANNELS], rho_d[TSB_CHANNELS];
 } kconst;
 
 /* One block's intermediate values. */
 typedef struct kblock {
-    double v[6][BLOCK];        /* w_i x, y, z, w_o x, y, z               */
     double cos_d[BLOCK];
     double dq[BLOCK];          /* D q                                    */
-    double err[BLOCK];         /* relative difference from tsb_eval      */
+    double err[BLOCK];         /* bound on the difference from careful  */
     double F[TSB_CHANNELS][BLOCK];
-    int ok[BLOCK];             /* 1: the fast path holds; 0: tsb_eval   */
-    int zero[BLOCK];           /* 1: below the horizon, rho = 0         */
+    double err_F[TSB_CHANNELS][BLOCK]; /* F's bound (tsb_fast_fresnel)   */
+    double rho[TSB_CHANNELS][BLOCK];
+    /* 64-bit flags, as wide as the doubles they are selected with, so that
+     * the vector code does not pack and unpack masks */
+    long long ok[BLOCK];       /* 1: the fast path holds; 0: careful    */
+    long long zero[BLOCK];     /* 1: below the horizon, rho = 0         */
 } kblock;
 
 TSB_CLONES
 static void kernel(const kconst *kc, int nb, const tsb_vec3 *wi,
                    const tsb_vec3 *wo, kblock *b, double *rho)
 {
-    const double c = kc->c, tiny = 1e-100, big = 1e100;
-    const double k2 = (c / TSB_DEG) * (c / TSB_DEG); /* k per radian, squared */
+    const double k2 = kc->k2;
     const int masking = kc->masking;
-    for (int j = 0; j < nb; ++j) { /* to structure of arrays */
-        b->v[0][j] = wi[j].x;
-        b->v[1][j] = wi[j].y;
-        b->v[2][j] = wi[j].z;
-        b->v[3][j] = wo[j].x;
-        b->v[4][j] = wo[j].y;
-        b->v[5][j] = wo[j].z;
-    }
-    /* & not &&: no branches, so that the loop vectorizes */
     TSB_SIMD
     for (int j = 0; j < nb; ++j) {
-        double ix = b->v[0][j], iy = b->v[1][j], iz = b->v[2][j];
-        double ox = b->v[3][j], oy = b->v[4][j], oz = b->v[5][j];
-        double li = sqrt(ix * ix + iy * iy + iz * iz);
-        double lo = sqrt(ox * ox + oy * oy + oz * oz);
-        int good = (li > tiny) & (li < big) & (lo > tiny) & (lo < big);
-        ix /= li; iy /= li; iz /= li;
-        ox /= lo; oy /= lo; oz /= lo;
-        int below = good & ((iz < -tiny) | (oz < -tiny));
-        good = good & (iz > tiny) & (oz > tiny);
-        double sx = ix + ox, sy = iy + oy, sz = iz + oz;
-        double dx = ox - ix, dy = oy - iy, dz = oz - iz;
-        double ss = sx * sx + sy * sy + sz * sz;
-        double sxy = sx * sx + sy * sy;
-        double dd = dx * dx + dy * dy + dz * dz;
-        /* w_i ~ -w_o: s cancels, and the last bits of the unit vectors (sqrt
-         * here, hypot in tsb_eval) become relative errors of |s| */
-        good = good & (ss > 0.01);
-        double ls = sqrt(ss), lxy = sqrt(sxy), r = sqrt(ss + dd);
-        double cos_h = sz / ls, cos_d = ls / r;
-        double alpha_deg = atan2(lxy, sz) / TSB_DEG;
-        double lo_c = iz < oz ? iz : oz, hi_c = iz < oz ? oz : iz;
-        double m = 2.0 * cos_h / cos_d;
-        double q = masking ? (m * lo_c >= 1.0 ? 1.0 / lo_c : m) / hi_c
-                           : 1.0 / lo_c / hi_c;
-        double t = c * alpha_deg, t2 = t * t;
-        good = good & (t2 < 600.0) & (q < 1e290);
-        double D = exp(-t2);
+        double cos_d, dq, err;
+        int below;
+        int good = tsb_fast_pair(k2, masking, wi[j].x, wi[j].y, wi[j].z,
+                                 wo[j].x, wo[j].y, wo[j].z, &cos_d,
+                                 &dq, &err, &below);
         b->cos_d[j] = good ? cos_d : 1.0;
-        b->dq[j] = good ? D * q : 0.0;
-        /* the estimated relative difference from tsb_eval of the specular
-         * term: a few ulp in q, F and exp; alpha's own few ulp times 2 t^2
-         * in D; and the last bits of the unit vectors (sqrt here, hypot
-         * there), which reach s = w_i + w_o as an absolute error and alpha
-         * as ~8e-16 / |s| radians, that is 2 k^2 alpha 8e-16 / |s| in D */
-        b->err[j] = 2e-15 + 1e-15 / ls + 1e-15 * t2 +
-                    1.6e-15 * k2 * (alpha_deg * TSB_DEG) / ls;
+        b->dq[j] = good ? dq : 0.0;
+        b->err[j] = err;
         b->ok[j] = good;
         b->zero[j] = below;
     }
     for (int ch = 0; ch < TSB_CHANNELS; ++ch) {
         if (kc->src[ch] != ch) continue;
-        double *F = b->F[ch];
-        if (!kc->fresnel) {
-            for (int j = 0; j < nb; ++j) F[j] = 1.0;
-            continue;
-        }
+        double *F = b->F[ch], *ef = b->err_F[ch];
         const double n = kc->n[ch], k = kc->k[ch];
-        if (n == 1.0 && k == 0.0) {
-            for (int j = 0; j < nb; ++j) F[j] = 0.0;
-            continue;
+        if (!kc->fresnel || (n == 1.0 && k == 0.0)) {
+            for (int j = 0; j < nb; ++j) {
+                F[j] = kc->fresnel ? 0.0 : 1.0;
+                ef[j] = 0.0;
+            }
+        } else if (kc->fast_f[ch]) {
+            TSB_SIMD
+            for (int j = 0; j < nb; ++j)
+                F[j] = tsb_fast_fresnel(b->cos_d[j], n, k, &ef[j]);
+        } else { /* n or k below 1e-50: every pair the careful way */
+            for (int j = 0; j < nb; ++j) {
+                F[j] = 1.0;
+                ef[j] = 1.0;
+            }
         }
-        TSB_SIMD
-        for (int j = 0; j < nb; ++j) F[j] = tsb_fresnel_inline(b->cos_d[j], n, k);
     }
     for (int ch = 0; ch < TSB_CHANNELS; ++ch) {
-        const double *F = b->F[kc->src[ch]];
+        const double *F = b->F[kc->src[ch]], *ef = b->err_F[kc->src[ch]];
         const double s = kc->s[ch], rd = kc->diffuse ? kc->rho_d[ch] : 0.0;
         TSB_SIMD
         for (int j = 0; j < nb; ++j) {
             double spec = s * F[j] * b->dq[j];
             double v = rd + spec;
-            double err = spec * b->err[j];
-            int ok = b->ok[j] & (v <= 1e300) & (err <= 2e-14 * v);
+            double err = spec * (b->err[j] + ef[j]);
+            long long ok = b->ok[j] & (v <= 1e300) & (err <= TSB_FAST_TOL * v);
             b->ok[j] = ok | b->zero[j];
-            rho[3 * j + ch] = b->zero[j] ? 0.0 : v;
+            b->rho[ch][j] = b->zero[j] ? 0.0 : v;
         }
+    }
+    for (int j = 0; j < nb; ++j) { /* back to the caller's layout */
+        rho[3 * j] = b->rho[0][j];
+        rho[3 * j + 1] = b->rho[1][j];
+        rho[3 * j + 2] = b->rho[2][j];
     }
 }
 
@@ -169,12 +147,14 @@ tsb_status tsb_eval_n(const tsb_model *model, size_t n, const tsb_vec3 *w_i,
         return first;
     }
     kconst kc;
-    kc.c = model->mat.c;
+    double kr = model->mat.c / TSB_DEG;
+    kc.k2 = kr * kr;
     kc.masking = (model->mat.effects & TSB_EFFECT_MASKING) != 0;
     kc.diffuse = (model->mat.effects & TSB_EFFECT_DIFFUSE) != 0;
     kc.fresnel = (model->mat.effects & TSB_EFFECT_FRESNEL) != 0;
     for (int c = 0; c < TSB_CHANNELS; ++c) {
         kc.src[c] = model->fresnel_src[c];
+        kc.fast_f[c] = tsb_fast_fresnel_ok(model->mat.n[c], model->mat.k[c]);
         kc.n[c] = model->mat.n[c];
         kc.k[c] = model->mat.k[c];
         kc.s[c] = model->mat.s[c];
@@ -187,7 +167,7 @@ tsb_status tsb_eval_n(const tsb_model *model, size_t n, const tsb_vec3 *w_i,
         for (int j = 0; j < nb; ++j) {
             if (b.ok[j]) continue;
             size_t p = base + (size_t)j;
-            tsb_status st = tsb_eval(model, w_i[p], w_o[p], rho + 3 * p);
+            tsb_status st = tsb_eval_careful(model, w_i[p], w_o[p], rho + 3 * p);
             if (st != TSB_OK && first == TSB_OK) first = st;
         }
     }

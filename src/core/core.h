@@ -71,6 +71,12 @@ void tsb_model_fresnel3(const tsb_model *m, double cos_d,
 int tsb_model_combine(const tsb_model *m, const double F[TSB_CHANNELS],
                       double D, double q, double rho[TSB_CHANNELS]);
 
+/* tsb_eval() without its fast path (fast.h): the careful path alone, to
+ * which the fast path is held (tests) and to which tsb_eval() and
+ * tsb_eval_n() turn where the fast path does not hold. */
+tsb_status tsb_eval_careful(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
+                            double rho[TSB_CHANNELS]);
+
 /* sample.c: tsb_pdf() times scale, the same code (scale 1 is tsb_pdf);
  * the tests' hook for a deliberately wrong density. */
 tsb_status tsb_sample_pdf_scaled(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,

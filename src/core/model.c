@@ -9,6 +9,7 @@
  * lo, hi the smaller and larger of cos psi, cos th,
  *     G = min(1, m lo)  =>  q = 1 / (lo hi) if m lo >= 1, else m / hi. */
 #include "core.h"
+#include "fast.h"
 
 #include <float.h>
 #include <math.h>
@@ -218,8 +219,8 @@ tsb_status tsb_eval_deg(const tsb_model *model, double psi_deg,
     return st;
 }
 
-tsb_status tsb_eval(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
-                    double rho[TSB_CHANNELS])
+tsb_status tsb_eval_careful(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
+                            double rho[TSB_CHANNELS])
 {
     if (!model || !rho) return TSB_ERR_NULL;
     rho[0] = rho[1] = rho[2] = 0.0;
@@ -233,6 +234,55 @@ tsb_status tsb_eval(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
     tsb_status st = tsb_pair_from_vectors(w_i, w_o, &p);
     if (st != TSB_OK) return st;
     return tsb_eval_pair(model, &p, rho);
+}
+
+/* The fast path of fast.h for one pair: 1 when it holds (rho set), else
+ * 0 (rho untouched). */
+static int eval_fast(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
+                     double rho[TSB_CHANNELS])
+{
+    double kr = m->mat.c / TSB_DEG, cos_d, dq, err;
+    int below;
+    unsigned eff = m->mat.effects;
+    if (!tsb_fast_pair(kr * kr, (eff & TSB_EFFECT_MASKING) != 0, w_i.x, w_i.y,
+                       w_i.z, w_o.x, w_o.y, w_o.z, &cos_d, &dq, &err, &below)) {
+        if (!below) return 0;
+        rho[0] = rho[1] = rho[2] = 0.0;
+        return 1;
+    }
+    double F[TSB_CHANNELS], ef[TSB_CHANNELS], v[TSB_CHANNELS];
+    for (int c = 0; c < TSB_CHANNELS; ++c) {
+        int src = m->fresnel_src[c];
+        double n = m->mat.n[c], k = m->mat.k[c];
+        if (src >= 0 && src < c) {
+            F[c] = F[src];
+            ef[c] = ef[src];
+        } else if (!(eff & TSB_EFFECT_FRESNEL) || (n == 1.0 && k == 0.0)) {
+            F[c] = (eff & TSB_EFFECT_FRESNEL) ? 0.0 : 1.0;
+            ef[c] = 0.0;
+        } else if (tsb_fast_fresnel_ok(n, k)) {
+            F[c] = tsb_fast_fresnel(cos_d, n, k, &ef[c]);
+        } else {
+            return 0; /* n or k below 1e-50: the careful way */
+        }
+        double spec = m->mat.s[c] * F[c] * dq;
+        v[c] = ((eff & TSB_EFFECT_DIFFUSE) ? m->mat.rho_d[c] : 0.0) + spec;
+        if (!(v[c] <= 1e300) || !(spec * (err + ef[c]) <= TSB_FAST_TOL * v[c]))
+            return 0;
+    }
+    rho[0] = v[0];
+    rho[1] = v[1];
+    rho[2] = v[2];
+    return 1;
+}
+
+tsb_status tsb_eval(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
+                    double rho[TSB_CHANNELS])
+{
+    if (!model || !rho) return TSB_ERR_NULL;
+    if (model->path == TSB_PATH_VECTOR && eval_fast(model, w_i, w_o, rho))
+        return TSB_OK;
+    return tsb_eval_careful(model, w_i, w_o, rho);
 }
 
 tsb_status tsb_eval_ratio_deg(const tsb_model *model, double psi_deg,

@@ -1,9 +1,13 @@
-/* test_batch.c - tsb_eval_n against tsb_eval: the same values to 1e-13
- * relative on every pair (10^6 random pairs and the hard cases), the same
- * horizon rule, and as status the first non-OK status in pair order. */
+/* test_batch.c - the fast path of eq. (12) (fast.h) against the careful
+ * path: tsb_eval_n and tsb_eval, which take the fast path where it holds,
+ * give the careful path's values (tsb_eval_careful) to 1e-13 relative on
+ * every pair (10^6 random pairs and the hard cases), the same horizon rule
+ * and the same statuses; tsb_eval_n's status is the first non-OK status in
+ * pair order. */
 #include "tsb_test.h"
 
 #include <tsbrdf.h>
+#include "core.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -17,7 +21,26 @@ static tsb_vec3 rand_dir(tsb_rng *r, int upper)
     return v;
 }
 
-/* Evaluates n pairs both ways and compares. */
+static tsb_vec3 v3(double x, double y, double z)
+{
+    tsb_vec3 v = { x, y, z };
+    return v;
+}
+
+/* The largest relative difference of a from b over 3 channels. */
+static double rel3(const double *a, const double *b)
+{
+    double worst = 0.0;
+    for (int c = 0; c < 3; ++c) {
+        assert_false(isnan(a[c]));
+        if (a[c] == b[c]) continue;
+        double rel = fabs(a[c] - b[c]) / fmax(fabs(a[c]), fabs(b[c]));
+        if (rel > worst) worst = rel;
+    }
+    return worst;
+}
+
+/* Evaluates n pairs the three ways and compares with the careful path. */
 static void compare(const tsb_model *m, size_t n, const tsb_vec3 *wi,
                     const tsb_vec3 *wo)
 {
@@ -27,16 +50,13 @@ static void compare(const tsb_model *m, size_t n, const tsb_vec3 *wi,
     double worst = 0.0;
     size_t wj = 0;
     for (size_t j = 0; j < n; ++j) {
-        double r[3];
+        double ref[3], r[3];
+        tsb_status s0 = tsb_eval_careful(m, wi[j], wo[j], ref);
         tsb_status s1 = tsb_eval(m, wi[j], wo[j], r);
-        if (s1 != TSB_OK && first == TSB_OK) first = s1;
-        for (int c = 0; c < 3; ++c) {
-            double a = r[c], b = rb[3 * j + c];
-            assert_false(isnan(b));
-            if (a == b) continue;
-            double rel = fabs(a - b) / fmax(fabs(a), fabs(b));
-            if (rel > worst) { worst = rel; wj = j; }
-        }
+        assert_int_equal(s1, s0);
+        if (s0 != TSB_OK && first == TSB_OK) first = s0;
+        double e = fmax(rel3(r, ref), rel3(rb + 3 * j, ref));
+        if (e > worst) { worst = e; wj = j; }
     }
     if (worst > 1e-13)
         print_error("pair %zu: (%.17g %.17g %.17g) (%.17g %.17g %.17g) rel %.3g\n", wj,
@@ -83,11 +103,52 @@ static void random_pairs(void **state)
     free(wo);
 }
 
-static tsb_vec3 v3(double x, double y, double z)
+/* Indices where the fast Fresnel form could lose digits (n near 1 with
+ * k small, where a ~ cos psi'; a dielectric's critical angle, where
+ * P = 0; n < 1; the ends of the range), on random pairs and on pairs whose
+ * facet angle sweeps through the critical angle of n = 0.5 (60 deg from
+ * the facet normal, cos psi' = 0.5). */
+static void fresnel_edges(void **state)
 {
-    tsb_vec3 v = { x, y, z };
-    return v;
+    (void)state;
+    const double nk[][2] = {
+        { 1.0 + 1e-9, 0.0 }, { 1.0 - 1e-9, 0.0 }, { 1.0, 1e-6 }, { 0.5, 0.0 },
+        { 0.5, 1e-8 }, { 1e-3, 0.0 }, { 1e-60, 0.0 }, { 2.0, 1e-60 },
+        { 1e6, 1e6 }, { 1e6, 0.0 }, { 1e-6, 1e6 }, { 1.5, 0.0 },
+    };
+    const size_t n = 20000, sweep = 2001;
+    tsb_vec3 *wi = malloc((n + sweep) * sizeof *wi), *wo = malloc((n + sweep) * sizeof *wo);
+    assert_non_null(wi);
+    assert_non_null(wo);
+    tsb_rng r = { 5 };
+    for (size_t j = 0; j < n; ++j) {
+        wi[j] = rand_dir(&r, 1);
+        wo[j] = rand_dir(&r, 1);
+    }
+    for (size_t j = 0; j < sweep; ++j) { /* psi' from 45 to 75 deg, in plane */
+        double half = (45.0 + 30.0 * (double)j / (sweep - 1)) * M_PI / 180.0;
+        wi[n + j] = v3(-sin(half), 0.0, cos(half));
+        wo[n + j] = v3(sin(half), 0.0, cos(half));
+    }
+    for (size_t i = 0; i < sizeof nk / sizeof nk[0]; ++i) {
+        tsb_material mat;
+        assert_int_equal(tsb_preset_material(tsb_preset_find("paper-al"), &mat), TSB_OK);
+        for (int c = 0; c < 3; ++c) {
+            mat.n[c] = nk[i][0];
+            mat.k[c] = nk[i][1];
+        }
+        mat.rho_d[0] = mat.rho_d[1] = mat.rho_d[2] = 0.0; /* the specular term alone */
+        for (unsigned e = 0; e <= TSB_EFFECTS_ALL; ++e) {
+            tsb_model m;
+            mat.effects = e;
+            assert_int_equal(tsb_model_init(&m, &mat, TSB_PATH_VECTOR), TSB_OK);
+            compare(&m, n + sweep, wi, wo);
+        }
+    }
+    free(wi);
+    free(wo);
 }
+
 
 static void hard_cases(void **state)
 {
@@ -151,6 +212,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(random_pairs),
         cmocka_unit_test(hard_cases),
+        cmocka_unit_test(fresnel_edges),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -343,7 +343,14 @@ TSB_API tsb_status tsb_eval_pair(const tsb_model *model, const tsb_pair *pair,
 TSB_API tsb_status tsb_eval_terms(const tsb_model *model, const tsb_pair *pair,
                           tsb_terms *terms);
 
-/* rho (1/sr) for two directions (normalized internally). */
+/* rho (1/sr) for two directions (normalized internally). Along the vector
+ * path most pairs take a fast path (some 10 divisions and square roots and
+ * no hypot) that carries a bound on its difference from the careful path
+ * (tsb_eval_deg's and the bakers' arithmetic, which holds its digits to the
+ * horizon); a pair whose bound exceeds 2e-14 relative, or that lies near
+ * the horizon, near w_i = -w_o or at the ends of the range, is evaluated
+ * the careful way. So the value is the careful one to 1e-13 relative (the
+ * tests hold it there on 10^6 random pairs and the hard cases). */
 TSB_API tsb_status tsb_eval(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
                     double rho[TSB_CHANNELS]);
 
@@ -385,8 +392,9 @@ TSB_API tsb_status tsb_albedo_deg(const tsb_model *model, double psi_deg, int sa
  * uniform in [0, 1) (1 is accepted and taken as the largest double below
  * it). Gives the unit direction *w_o, its density *pdf per unit solid angle
  * of w_o (the value tsb_pdf() gives for it) and rho, the BRDF at the pair
- * (tsb_eval()'s value), so that a renderer weights the sample by
- * rho cos(th) / pdf. The same u give the same sample.
+ * (tsb_eval()'s value to 1e-13 relative: the same fast path, on the
+ * quantities the density already formed), so that a renderer weights the
+ * sample by rho cos(th) / pdf. The same u give the same sample.
  *
  * The density is a mixture of a facet lobe (the facet normal h drawn from
  * p(alpha) ~ exp(-k^2 alpha^2) alpha on [0, pi/2], k = c per radian,
@@ -425,7 +433,8 @@ TSB_API tsb_status tsb_pdf(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
 /* rho for n pairs: rho[3 j + c] is channel c of pair (w_i[j], w_o[j]), the
  * value tsb_eval() gives for it (to 1e-13 relative; the same horizon rule:
  * 0 below it), computed several pairs at a time with the widest vector
- * instructions the processor has (chosen at run time). The paper path
+ * instructions the processor has (chosen at run time): tsb_eval()'s fast
+ * path, with the pairs it does not hold for evaluated the careful way. The paper path
  * (model->path = TSB_PATH_PAPER) is evaluated pair by pair with
  * tsb_eval(). Every pair is evaluated whatever the others give; the status
  * is the first non-OK status in pair order that tsb_eval() would return

@@ -6,34 +6,31 @@
  * the fast path tsb_eval() itself takes first), one loop per distinct
  * (n, k) the Fresnel factor, one loop the sum rho_d + s F D q and the
  * check of each pair's error bound. The loops are written for the
- * vectorizer: no calls but sqrt, atan2 and exp (glibc's libmvec has their
- * vector forms, declared here as OpenMP simd functions; -fopenmp-simd, no
- * threads), no branches but selects. The kernel is compiled for AVX-512,
- * AVX2 and the baseline, and the processor picks one at run time
- * (target_clones).
+ * vectorizer: no calls but sqrt and exp (glibc's libmvec has the vector
+ * form of exp, declared here as an OpenMP simd function; -fopenmp-simd, no
+ * threads; alpha is fast.h's own polynomial), no branches but selects.
+ * The kernel is compiled for AVX-512, AVX2 and the baseline, and the
+ * processor picks one at run time (target_clones).
  *
- * The vector forms of atan2 and exp are within 4 ulp, not within one as
- * the scalar ones; the bound of fast.h allows for that. Every pair the
- * fast path does not hold for (its bound above TSB_FAST_TOL, or a place
- * that needs the careful path: a direction near the horizon or below
- * ~1e-100 or above ~1e100 in length, |w_i + w_o| < 0.1, D near the bottom
- * of the range, q near overflow) is evaluated again by tsb_eval() along
- * the careful path. */
+ * The vector exp is within 4 ulp, not within one as the scalar one; the
+ * bound of fast.h allows for that. Every pair the fast path does not hold
+ * for (its bound above TSB_FAST_TOL, or a place that needs the careful
+ * path: a direction near the horizon or below ~1e-100 or above ~1e100 in
+ * length, |w_i + w_o| < 0.1, D near the bottom of the range, q near
+ * overflow) is evaluated again along the careful path. */
 #include "core.h"
 
 #include <math.h>
 #include <string.h>
 
-/* libmvec's vector variants (glibc >= 2.22 for exp, 2.35 for atan2);
- * glibc's own header declares them only under -ffast-math. */
+/* libmvec's vector exp (glibc >= 2.22);
+ * glibc's own header declares it only under -ffast-math. */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
     defined(TSB_OPENMP_SIMD)
 __attribute__((simd("notinbranch"))) double exp(double);
-__attribute__((simd("notinbranch"))) double atan2(double, double);
 #endif
 
 #include "fast.h"
-#include "fresnel.h"
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
     !defined(TSB_NO_CLONES)

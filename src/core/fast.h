@@ -19,7 +19,8 @@
  *   |s|^2 + |o - i|^2 = 4, so cos psi' = |s| / 2
  *   m = 2 cos(alpha) / cos(psi') = 4 s_z / |s|^2
  *   q = G / (cos psi cos th) = min(1, m lo) / (lo hi)  (masking.c)
- *   alpha = atan2(|s_xy|, s_z),  D q = exp(-(k alpha)^2) q
+ *   alpha = atan2(|s_xy|, s_z) inline (tsb_fast_alpha),
+ *   D q = exp(-(k alpha)^2) q
  * and the Fresnel factor (fresnel.c's form) with one division instead of
  * four: below. */
 #ifndef TSB_FAST_H
@@ -40,6 +41,66 @@
  * promises 1e-13; the tests hold both paths to it on 10^6 random pairs and
  * the hard cases. */
 #define TSB_FAST_TOL 2e-14
+
+/* alpha = atan2(y, x) for y >= 0, x > 0, within ~1 ulp, with one division
+ * and no branches: the argument goes to |z| <= tan(pi/8) by
+ *     y <= x tan(pi/8):       alpha = atan(y / x)
+ *     y >= x / tan(pi/8):     alpha = pi/2 + atan(-x / y)
+ *     else:                   alpha = pi/4 + atan((y - x) / (y + x))
+ * (pi/4, pi/2 as high and low parts), and atan(z) = z - z (s1 + s2) there
+ * is fdlibm's polynomial (s_atan.c), good to 1 ulp for |z| < 7/16:
+ *   ====================================================
+ *   Copyright (C) 1993 by Sun Microsystems, Inc. All rights reserved.
+ *
+ *   Developed at SunSoft, a Sun Microsystems, Inc. business.
+ *   Permission to use, copy, modify, and distribute this
+ *   software is freely granted, provided that this notice
+ *   is preserved.
+ *   ====================================================
+ * The call of libm's atan2 cost a fifth of tsb_eval, and libmvec's a
+ * sixth of tsb_eval_n. */
+TSB_FAST_INLINE double tsb_fast_alpha(double y, double x)
+{
+    const double t8 = 0.41421356237309503; /* tan(pi/8), rounded down */
+    int lo = y <= t8 * x, hi = t8 * y >= x;
+    double num = lo ? y : (hi ? -x : y - x);
+    double den = lo ? x : (hi ? y : y + x);
+    double base_hi = lo ? 0.0 : (hi ? 1.57079632679489655800e+00 : 7.85398163397448278999e-01);
+    double base_lo = lo ? 0.0 : (hi ? 6.12323399573676603587e-17 : 3.06161699786838301793e-17);
+    double z = num / den, z2 = z * z, w = z2 * z2;
+    double s1 = z2 * (3.33333333333329318027e-01 +
+                w * (1.42857142725034663711e-01 +
+                w * (9.09088713343650656196e-02 +
+                w * (6.66107313738753120669e-02 +
+                w * (4.97687799461593236017e-02 +
+                w * 1.62858201153657823623e-02)))));
+    double s2 = w * (-1.99999999998764832476e-01 +
+                w * (-1.11111104054623557880e-01 +
+                w * (-7.69187620504482999495e-02 +
+                w * (-5.83357013379057348645e-02 +
+                w * -3.65315727442169155270e-02))));
+    return base_hi + (base_lo + (z - z * (s1 + s2)));
+}
+
+/* q = G / (cos psi cos th) from the two cosines and m = 2 cos(alpha) /
+ * cos(psi') (masking.c's tsb_q_of, with one division and no branch). */
+TSB_FAST_INLINE double tsb_fast_q(int masking, double iz, double oz, double m)
+{
+    double lo_c = iz < oz ? iz : oz, hi_c = iz < oz ? oz : iz;
+    double ml = m * lo_c;
+    return ((masking & (ml < 1.0)) ? ml : 1.0) / (lo_c * hi_c);
+}
+
+/* The bound on the relative difference of D q from the careful path, for
+ * unit vectors rounded to the last bit: a few ulp in q and exp (2e-15);
+ * the last bits of the unit vectors, which reach s as an absolute error
+ * of ~8e-16 and so |s| relatively as 8e-16 / |s| and alpha as 8e-16 / |s|
+ * radians, that is 2 k^2 alpha 8e-16 / |s| in D; alpha's own few ulp
+ * times 2 (k alpha)^2 = 2 t2 in D. inv_ls = 1 / |s|. */
+TSB_FAST_INLINE double tsb_fast_err(double k2, double alpha, double t2, double inv_ls)
+{
+    return 2e-15 + 1e-15 * inv_ls + 1e-15 * t2 + 1.6e-15 * k2 * alpha * inv_ls;
+}
 
 /* The pair's geometry and D q. k2 = (c per radian)^2. Returns 1 when the
  * fast path holds for the pair: both lengths in [1e-100, 1e100], both
@@ -71,21 +132,12 @@ TSB_FAST_INLINE int tsb_fast_pair(double k2, int masking, double ix, double iy,
     good = good & (ss > 0.01);
     double ls = sqrt(ss), inv_ss = 1.0 / ss;
     *cos_d = 0.5 * ls;
-    double m = 4.0 * sz * inv_ss;
-    double lo_c = iz < oz ? iz : oz, hi_c = iz < oz ? oz : iz;
-    double ml = m * lo_c;
-    double q = ((masking & (ml < 1.0)) ? ml : 1.0) / (lo_c * hi_c);
-    double alpha = atan2(sqrt(sxy2), sz);
+    double q = tsb_fast_q(masking, iz, oz, 4.0 * sz * inv_ss);
+    double alpha = tsb_fast_alpha(sqrt(sxy2), sz);
     double t2 = k2 * alpha * alpha;
     good = good & (t2 < 600.0) & (q < 1e290);
     *dq = exp(-t2) * q;
-    /* The bound: a few ulp in q and exp (2e-15); the last bits of the
-     * unit vectors, which reach s as an absolute error of ~8e-16 and so
-     * |s| relatively as 8e-16 / |s| and alpha as 8e-16 / |s| radians,
-     * that is 2 k^2 alpha 8e-16 / |s| in D; alpha's own few ulp times
-     * 2 (k alpha)^2 in D. 1 / |s| = |s| / |s|^2. */
-    double inv_ls = ls * inv_ss;
-    *err = 2e-15 + 1e-15 * inv_ls + 1e-15 * t2 + 1.6e-15 * k2 * alpha * inv_ls;
+    *err = tsb_fast_err(k2, alpha, t2, ls * inv_ss); /* 1 / |s| = |s| / |s|^2 */
     return good;
 }
 

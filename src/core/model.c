@@ -236,20 +236,10 @@ tsb_status tsb_eval_careful(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
     return tsb_eval_pair(model, &p, rho);
 }
 
-/* The fast path of fast.h for one pair: 1 when it holds (rho set), else
- * 0 (rho untouched). */
-static int eval_fast(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
-                     double rho[TSB_CHANNELS])
+int tsb_fast_channels(const tsb_model *m, double cos_d, double dq, double err,
+                      double rho[TSB_CHANNELS])
 {
-    double kr = m->mat.c / TSB_DEG, cos_d, dq, err;
-    int below;
     unsigned eff = m->mat.effects;
-    if (!tsb_fast_pair(kr * kr, (eff & TSB_EFFECT_MASKING) != 0, w_i.x, w_i.y,
-                       w_i.z, w_o.x, w_o.y, w_o.z, &cos_d, &dq, &err, &below)) {
-        if (!below) return 0;
-        rho[0] = rho[1] = rho[2] = 0.0;
-        return 1;
-    }
     double F[TSB_CHANNELS], ef[TSB_CHANNELS], v[TSB_CHANNELS];
     for (int c = 0; c < TSB_CHANNELS; ++c) {
         int src = m->fresnel_src[c];
@@ -274,6 +264,22 @@ static int eval_fast(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
     rho[1] = v[1];
     rho[2] = v[2];
     return 1;
+}
+
+/* The fast path of fast.h for one pair: 1 when it holds (rho set), else
+ * 0 (rho untouched). */
+static int eval_fast(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
+                     double rho[TSB_CHANNELS])
+{
+    double kr = m->mat.c / TSB_DEG, cos_d, dq, err;
+    int below;
+    if (!tsb_fast_pair(kr * kr, (m->mat.effects & TSB_EFFECT_MASKING) != 0, w_i.x,
+                       w_i.y, w_i.z, w_o.x, w_o.y, w_o.z, &cos_d, &dq, &err, &below)) {
+        if (!below) return 0;
+        rho[0] = rho[1] = rho[2] = 0.0;
+        return 1;
+    }
+    return tsb_fast_channels(m, cos_d, dq, err, rho);
 }
 
 tsb_status tsb_eval(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,

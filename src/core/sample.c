@@ -28,12 +28,14 @@
  *
  * Lobe weights follow a cheap estimate of each lobe's albedo at this w_i:
  * 4 Z mean(s) F(cos psi; mean n, mean k) for the facets (the normalized form
- * with G = 1 and F at the mirror's facet angle), pi mean(rho_d) for the
+ * with G = 1 and F at the mirror's facet angle, by Schlick's approximation
+ * F0 + (1 - F0) (1 - cos psi)^5), pi mean(rho_d) for the
  * diffuse term, clamped to [0.1, 0.9] when both are on (G and the masking-off
  * divergence near grazing are not in the estimate). The weights depend on
  * the model and w_i only, and sample and pdf compute them with the same
  * function, so they change the variance, never the density. */
 #include "core.h"
+#include "fast.h"
 
 #include <math.h>
 
@@ -58,8 +60,14 @@ static void lobes_of(const tsb_model *m, double cos_i, lobes *l)
     }
     if ((m->mat.effects & TSB_EFFECT_DIFFUSE) && md > 0.0) diff = 1;
     if (spec && diff) {
-        double F = (m->mat.effects & TSB_EFFECT_FRESNEL)
-            ? tsb_fresnel(cos_i, mn / TSB_CHANNELS, mk / TSB_CHANNELS) : 1.0;
+        /* F at the mirror's facet angle by Schlick's form from the mean
+         * index: an estimate for a weight, one division */
+        double F = 1.0;
+        if (m->mat.effects & TSB_EFFECT_FRESNEL) {
+            double n = mn / TSB_CHANNELS, k = mk / TSB_CHANNELS, x = 1.0 - cos_i;
+            double F0 = ((n - 1.0) * (n - 1.0) + k * k) / ((n + 1.0) * (n + 1.0) + k * k);
+            F = F0 + (1.0 - F0) * (x * x) * (x * x) * x;
+        }
         double ws = 4.0 * m->norm * ms * F, wd = TSB_PI * md;
         double p = ws / (ws + wd);
         l->p_spec = !(p >= 0.1) ? 0.1 : (p > 0.9 ? 0.9 : p);
@@ -87,19 +95,30 @@ static int unit3(tsb_vec3 v, double o[3])
     double ss = v.x * v.x + v.y * v.y + v.z * v.z;
     double l = ss > 1e-280 && ss < 1e280 ? sqrt(ss) : hypot(hypot(v.x, v.y), v.z);
     if (!isfinite(l) || !(l > 0.0)) return 0;
-    o[0] = v.x / l;
-    o[1] = v.y / l;
-    o[2] = v.z / l;
+    double r = 1.0 / l;
+    o[0] = v.x * r;
+    o[1] = v.y * r;
+    o[2] = v.z * r;
     return 1;
 }
 
+/* What the density computed of the pair, for rho (tsb_sample_dir): set
+ * when the facet lobe is on and both directions are above 1e-100 with
+ * |w_i + w_o|^2 > 0.01 (fast.h's conditions). */
+typedef struct pair_geom {
+    int ok;
+    double ss, sz, ls, alpha, D;
+} pair_geom;
+
 /* The density of the mixture at unit w_o (whole sphere), times scale (1,
  * except for the test hook). Floored at DBL_MIN where the facet lobe can
- * reach w_o, so that pdf > 0 wherever a sample can land. */
-static double mixture_pdf(const tsb_model *m, const lobes *l, const double i[3],
-                          const double o[3])
+ * reach w_o, so that pdf > 0 wherever a sample can land. g (if not NULL)
+ * receives the facet geometry. */
+static double mixture_pdf(const lobes *l, const double i[3],
+                          const double o[3], pair_geom *g)
 {
     double pd = 0.0, ps = 0.0;
+    if (g) g->ok = 0;
     if (l->p_spec < 1.0 && o[2] > 0.0) pd = o[2] / TSB_PI;
     if (l->p_spec > 0.0) {
         double s[3] = { i[0] + o[0], i[1] + o[1], i[2] + o[2] };
@@ -113,17 +132,41 @@ static double mixture_pdf(const tsb_model *m, const lobes *l, const double i[3],
             lxy = hypot(s[0], s[1]);
         }
         if (ls > 0.0) {
-            double alpha = atan2(lxy, fabs(s[2]));      /* of the upward h */
-            double sin_a = lxy / ls;
-            double ratio = sin_a > 0.0 ? alpha / sin_a : 1.0;
-            double ph = 4.0 / (TSB_PI * TSB_PI * TSB_PI) * l->KT *
-                        tsb_facet_D(m->mat.c, alpha / TSB_DEG) * ratio;
-            ps = ph / (2.0 * ls);                       /* / (4 |w_o . h|) */
+            double alpha = tsb_fast_alpha(lxy, fabs(s[2])); /* of the upward h */
+            double D = exp(-l->k2 * alpha * alpha);
+            /* p_h / (4 |w_o . h|) = p_h / (2 |s|), with alpha / sin(alpha) =
+             * alpha |s| / |s_xy|: one division */
+            double C = 4.0 / (TSB_PI * TSB_PI * TSB_PI) * l->KT * D;
+            ps = lxy > 0.0 ? C * alpha / (2.0 * lxy) : C / (2.0 * ls);
             if (!(ps >= DBL_MIN)) ps = DBL_MIN;
             if (!(ps <= DBL_MAX)) ps = DBL_MAX;
+            if (g && i[2] > 1e-100 && o[2] > 1e-100 && ss > 0.01) {
+                g->ok = 1;
+                g->ss = ss;
+                g->sz = s[2];
+                g->ls = ls;
+                g->alpha = alpha;
+                g->D = D;
+            }
         }
     }
     return l->p_spec * ps + (1.0 - l->p_spec) * pd;
+}
+
+/* rho at the sampled pair from the density's geometry, along fast.h's
+ * path (tsb_eval()'s first path, on the same quantities): 1 when its bound
+ * holds, else 0 (the caller asks tsb_eval()). */
+static int rho_of_geom(const tsb_model *m, const lobes *l, const double i[3],
+                       const double o[3], const pair_geom *g,
+                       double rho[TSB_CHANNELS])
+{
+    if (!g->ok) return 0;
+    double t2 = l->k2 * g->alpha * g->alpha;
+    int masking = (m->mat.effects & TSB_EFFECT_MASKING) != 0;
+    double q = tsb_fast_q(masking, i[2], o[2], 4.0 * g->sz / g->ss);
+    if (!(t2 < 600.0) || !(q < 1e290)) return 0;
+    double err = tsb_fast_err(l->k2, g->alpha, t2, 1.0 / g->ls);
+    return tsb_fast_channels(m, 0.5 * g->ls, g->D * q, err, rho);
 }
 
 /* The facet lobe: h from (u2, u3), w_o its reflection of w_i. */
@@ -171,7 +214,7 @@ tsb_status tsb_sample_pdf_scaled(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
     if (!(i[2] > 0.0)) return TSB_ERR_RANGE;
     lobes l;
     lobes_of(m, i[2], &l);
-    *pdf = scale * mixture_pdf(m, &l, i, o);
+    *pdf = scale * mixture_pdf(&l, i, o, NULL);
     return TSB_OK;
 }
 
@@ -208,8 +251,12 @@ tsb_status tsb_sample_dir(const tsb_model *m, tsb_vec3 w_i, double u1, double u2
     w_o->x = o[0];
     w_o->y = o[1];
     w_o->z = o[2];
-    *pdf = mixture_pdf(m, &l, i, o);
+    pair_geom g;
+    *pdf = mixture_pdf(&l, i, o, &g);
     if (!(o[2] >= 0.0)) return TSB_OK; /* below the horizon: rho = 0 */
-    tsb_vec3 wi = { i[0], i[1], i[2] }, wo = { o[0], o[1], o[2] };
-    return tsb_eval(m, wi, wo, rho);
+    if (rho_of_geom(m, &l, i, o, &g, rho)) return TSB_OK;
+    /* the caller's w_i, not its unit vector here: near w_i = -w_o the
+     * value hangs on the last bits of the normalization, which must be
+     * tsb_eval()'s own */
+    return tsb_eval(m, w_i, *w_o, rho);
 }

@@ -8,6 +8,7 @@
 
 #include <tsbrdf.h>
 #include "core.h"
+#include "fast.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -101,6 +102,45 @@ static void random_pairs(void **state)
     }
     free(wi);
     free(wo);
+}
+
+/* The fast path's parts against libm and the careful path: alpha within
+ * 3e-16 relative of atan2 (2 ulp; fdlibm's polynomial is within 1 ulp,
+ * the reduction adds one), on 10^6 random arguments over 16 decades of
+ * y / x, and F within 2e-15 of fresnel.c on a grid of cos psi' for
+ * metals, dielectrics and the ends of the index range, away from the
+ * critical angle (where tsb_fast_fresnel's own bound says more, and the
+ * fresnel_edges case holds the whole value). */
+static void fast_parts(void **state)
+{
+    (void)state;
+    tsb_rng r = { 3 };
+    double worst = 0.0;
+    for (int j = 0; j < 1000000; ++j) {
+        double x = tsb_rng_unit(&r) + 1e-300, y = tsb_rng_unit(&r);
+        y *= pow(10.0, -16.0 * tsb_rng_unit(&r));
+        if (j % 2) { double t = x; x = y + 1e-300; y = t; }
+        double a = atan2(y, x), b = tsb_fast_alpha(y, x);
+        double e = a == b ? 0.0 : fabs(a - b) / a;
+        if (e > worst) worst = e;
+    }
+    printf("tsb_fast_alpha vs atan2: worst %.3g\n", worst);
+    assert_true(worst <= 3e-16);
+    const double nk[][2] = { { 0.769, 6.078 }, { 0.156, 3.602 }, { 1.7455, 0.0 },
+                             { 1.5, 0.0 }, { 1.0 + 1e-9, 0.0 }, { 1.0, 1e-6 },
+                             { 1e6, 1e6 }, { 1e-6, 1e6 }, { 3.0, 0.01 } };
+    worst = 0.0;
+    for (size_t i = 0; i < sizeof nk / sizeof nk[0]; ++i)
+        for (int j = 0; j <= 20000; ++j) {
+            double c = 0.05 + 0.95 * j / 20000.0, err;
+            double a = tsb_fresnel(c, nk[i][0], nk[i][1]);
+            double b = tsb_fast_fresnel(c, nk[i][0], nk[i][1], &err);
+            double e = a == b ? 0.0 : fabs(a - b) / a;
+            assert_true(err <= 1e-14);
+            if (e > worst) worst = e;
+        }
+    printf("tsb_fast_fresnel vs tsb_fresnel: worst %.3g\n", worst);
+    assert_true(worst <= 2e-15);
 }
 
 /* Indices where the fast Fresnel form could lose digits (n near 1 with
@@ -207,12 +247,56 @@ static void hard_cases(void **state)
     compare(&m, n, wi, wo);
 }
 
+/* tsb_sample_dir's rho, from the density's own geometry where the fast
+ * path holds, is the careful path's value at (w_i, w_o) to 1e-13 too,
+ * with the same status, for every preset, a sharp and a broad lobe, every
+ * effects setting, at random w_i and u (grazing w_i among them). */
+static void sample_rho(void **state)
+{
+    (void)state;
+    tsb_rng r = { 77 };
+    double worst = 0.0;
+    for (size_t p = 0; p < tsb_preset_count(); ++p) {
+        const double cs[3] = { -1.0, 0.5, 0.02 };
+        for (int ci = 0; ci < 3; ++ci)
+            for (unsigned e = 0; e <= TSB_EFFECTS_ALL; ++e) {
+                tsb_model m;
+                model_of(&m, tsb_preset_at(p)->name, cs[ci], e);
+                for (int j = 0; j < 4000; ++j) {
+                    tsb_vec3 wi = rand_dir(&r, 1), wo;
+                    if (j % 8 == 0) wi.z *= 1e-4; /* near grazing */
+                    double pdf, rho[3], ref[3];
+                    double u1 = tsb_rng_unit(&r), u2 = tsb_rng_unit(&r),
+                           u3 = tsb_rng_unit(&r);
+                    tsb_status st = tsb_sample_dir(&m, wi, u1, u2, u3, &wo, &pdf, rho);
+                    if (wo.z < 0.0) {
+                        assert_int_equal(st, TSB_OK);
+                        assert_true(rho[0] == 0.0 && rho[1] == 0.0 && rho[2] == 0.0);
+                        continue;
+                    }
+                    assert_int_equal(st, tsb_eval_careful(&m, wi, wo, ref));
+                    double e3 = rel3(rho, ref);
+                    if (e3 > 1e-13)
+                        print_error("%s c %g effects %u: w_i (%.17g %.17g %.17g) w_o "
+                                    "(%.17g %.17g %.17g): %.17g vs %.17g\n",
+                                    tsb_preset_at(p)->name, m.mat.c, e, wi.x, wi.y, wi.z,
+                                    wo.x, wo.y, wo.z, rho[0], ref[0]);
+                    if (e3 > worst) worst = e3;
+                }
+            }
+    }
+    printf("tsb_sample_dir rho vs the careful path: worst %.3g\n", worst);
+    assert_true(worst <= 1e-13);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(random_pairs),
         cmocka_unit_test(hard_cases),
+        cmocka_unit_test(fast_parts),
         cmocka_unit_test(fresnel_edges),
+        cmocka_unit_test(sample_rho),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

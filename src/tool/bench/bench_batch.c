@@ -1,39 +1,55 @@
 /* bench_batch.c - "tsbrdf bench": what a renderer calls per sample, side
- * by side on the same random pairs (batch): tsb_eval one pair at a time,
- * tsb_eval_n over all of them, and tsb_sample_dir. */
+ * by side on the same random pairs (batch): the careful path alone (what
+ * tsb_eval was before its fast path, src/core/fast.h), tsb_eval one pair at
+ * a time, tsb_eval_n over all of them, and tsb_sample_dir. */
 #include "bench.h"
+#include "core.h" /* tsb_eval_careful */
 
 #include <stdlib.h>
 #include <string.h>
 
 /* batch: seconds per 10^6 calls on one thread at the merl-lookup pairs
- * (w_i, w_o independently uniform in solid angle); tsb_eval_n's error is
- * against tsb_eval at each pair, tsb_sample_dir's u from splitmix64. */
+ * (w_i, w_o independently uniform in solid angle); the errors of tsb_eval
+ * and tsb_eval_n are against the careful path at each pair,
+ * tsb_sample_dir's u from splitmix64. */
 int bench_task_batch(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
 {
     const bench_plan *p = b->plan;
     const long n = p->merl_pairs;
     double *one = malloc(sizeof *one * 3 * (size_t)n);
     double *all = malloc(sizeof *all * 3 * (size_t)n);
+    double *ref = malloc(sizeof *ref * 3 * (size_t)n);
     const double per = 1e6 / (double)n;
     volatile double sink = 0.0; /* the calls are not elided */
     err_acc e;
     int r;
     long i;
 
-    if (!one || !all) {
+    if (!one || !all || !ref) {
         free(one);
         free(all);
+        free(ref);
         return bench_failed(b, "batch", TSB_ERR_NOMEM, NULL);
     }
+    for (r = 0; r < p->repeat; r++) {
+        double t0 = bench_now();
+        for (i = 0; i < n; i++)
+            tsb_eval_careful(&b->model, wi[i], wo[i], ref + 3 * i);
+        b->times[r] = bench_now() - t0;
+    }
+    bench_put_row(b, "batch", "careful path", bench_median(b->times, p->repeat) * per,
+                  -1, NULL);
     for (r = 0; r < p->repeat; r++) {
         double t0 = bench_now();
         for (i = 0; i < n; i++)
             tsb_eval(&b->model, wi[i], wo[i], one + 3 * i);
         b->times[r] = bench_now() - t0;
     }
+    memset(&e, 0, sizeof e);
+    for (i = 0; i < 3 * n; i++)
+        bench_err_add(&e, one[i], ref[i]);
     bench_put_row(b, "batch", "tsb_eval", bench_median(b->times, p->repeat) * per,
-                  -1, NULL);
+                  -1, &e);
     for (r = 0; r < p->repeat; r++) {
         double t0 = bench_now();
         tsb_eval_n(&b->model, (size_t)n, wi, wo, all);
@@ -41,7 +57,7 @@ int bench_task_batch(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
     }
     memset(&e, 0, sizeof e);
     for (i = 0; i < 3 * n; i++)
-        bench_err_add(&e, all[i], one[i]);
+        bench_err_add(&e, all[i], ref[i]);
     bench_put_row(b, "batch", "tsb_eval_n", bench_median(b->times, p->repeat) * per,
                   -1, &e);
     for (r = 0; r < p->repeat; r++) {
@@ -63,5 +79,6 @@ int bench_task_batch(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
                   bench_median(b->times, p->repeat) * per, -1, NULL);
     free(one);
     free(all);
+    free(ref);
     return CLI_OK;
 }

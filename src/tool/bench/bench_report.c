@@ -151,10 +151,12 @@ void bench_put_references(const bench *b)
                                 "docs/performance.md.");
     if (has_task(b, "batch"))
         put_wrapped("batch", "what a renderer calls per sample, one thread, at "
-                             "the merl-lookup pairs: tsb_eval pair by pair, "
-                             "tsb_eval_n over all of them (max and rms relative "
-                             "error against tsb_eval), tsb_sample_dir (u from "
-                             "splitmix64); seconds per 10^6 calls.");
+                             "the merl-lookup pairs: the careful path alone "
+                             "(tsb_eval before its fast path), tsb_eval pair "
+                             "by pair and tsb_eval_n over all of them (max and "
+                             "rms relative error against the careful path), "
+                             "tsb_sample_dir (u from splitmix64); seconds per "
+                             "10^6 calls.");
 }
 
 /* The tasks that have errors, in table order, each one series. */

@@ -1,0 +1,415 @@
+#!/usr/bin/env python3
+"""drjit_batch.py BUILD [PAIRS] - tsb_eval_n against Dr.Jit's LLVM backend.
+
+A benchmark, not a test: it measures and asserts nothing.
+
+On PAIRS random direction pairs (default 10^6; both directions uniform in
+solid angle over the upper hemisphere, numpy, fixed seed) and for the
+presets paper-al and gold (their constants read from the library, so they
+cannot drift), it times
+  - tsb_eval_n of BUILD/libtsbrdf.so through ctypes, one call on one
+    thread, and the same pairs split in two halves on two Python threads
+    (ctypes releases the GIL);
+  - eq. (12) written plainly in Dr.Jit, LLVM backend, Float64, on 1 and 2
+    threads (drjit.set_thread_count): normalize, h = (w_i + w_o) / |.|,
+    alpha = acos(h.z), cos psi' = w_i . h, D = exp(-(c alpha_deg)^2),
+    G = min(1, 2 cos_h cos_th / cos_d, 2 cos_h cos_psi / cos_d) (Blinn's
+    form, equal to Table I), F the unpolarized conductor Fresnel of
+    src/core/fresnel.h, rho = rho_d + s F G D / (cos psi cos th), once per
+    distinct (n, k) for F; also with alpha = atan2(|h_xy|, h_z).
+Each timing is the median of RUNS calls after a warm-up; a Dr.Jit call
+includes tracing the expression, launching the kernel and waiting for it
+(drjit.eval + drjit.sync_thread); the first call, which compiles the
+kernel (or loads it from Dr.Jit's disk cache), is reported apart. It
+prints millions of evaluations per second of wall time and per second of
+process CPU time (all threads: a per-core rate), the ratio of the speeds
+on one thread, Dr.Jit's relative difference from tsb_eval_n (max and
+median over all channels) and the load average (`uptime`) at start and end.
+
+Run it with a Python that has drjit and numpy, for instance the venv of
+tests/io/rgl_mitsuba.py:
+
+    BUILD/venv/bin/python tests/bench/drjit_batch.py BUILD [PAIRS]
+
+Run by any other Python it creates BUILD/venv the way rgl_mitsuba.py does
+(drjit and numpy from PyPI; reused if it exists) and runs itself there.
+DRJIT_LIBLLVM_PATH is set to Debian's libLLVM 19 (apt-get install
+libllvm19) unless already set. BUILD may also be the library file itself.
+"""
+import ctypes
+import glob
+import os
+import statistics
+import subprocess
+import sys
+import threading
+import time
+
+RUNS = 7
+SEED = 20260112
+MATERIALS = ("paper-al", "gold")
+DEG = 3.141592653589793 / 180.0
+
+
+def log(*a):
+    print(*a, flush=True)
+
+
+def ensure_venv(build):
+    """The python of BUILD/venv with drjit and numpy, created once (as
+    ensure_venv in tests/io/rgl_mitsuba.py, which adds mitsuba), or None."""
+    venv = os.path.join(build, "venv")
+    py = os.path.join(venv, "bin", "python")
+    probe = [py, "-c", "import drjit, numpy"]
+    if os.path.exists(py) and subprocess.call(probe, stderr=subprocess.DEVNULL) == 0:
+        return py
+    log("creating %s and installing drjit numpy from PyPI" % venv)
+    try:
+        subprocess.check_call([sys.executable, "-m", "venv", venv])
+        subprocess.check_call([py, "-m", "pip", "install", "-q", "drjit", "numpy"],
+                              timeout=900)
+    except (subprocess.CalledProcessError, subprocess.TimeoutExpired, OSError) as e:
+        log("cannot install drjit into %s: %s" % (venv, e))
+        return None
+    return py if subprocess.call(probe) == 0 else None
+
+
+def find_llvm19():
+    """Debian's libLLVM 19 (the same search as tests/io/rgl_mitsuba.py)."""
+    pats = ["/usr/lib/x86_64-linux-gnu/libLLVM.so.19*", "/usr/lib/x86_64-linux-gnu/libLLVM-19.so*",
+            "/usr/lib/llvm-19/lib/libLLVM*.so*", "/usr/lib64/libLLVM*19*.so*",
+            "/usr/local/lib/libLLVM*19*.so*"]
+    for p in pats:
+        hits = sorted(glob.glob(p))
+        if hits:
+            return hits[0]
+    return None
+
+
+def paths(arg):
+    """(build directory, library file) from BUILD or the library's path."""
+    if os.path.isfile(arg):
+        return os.path.dirname(os.path.abspath(arg)) or ".", arg
+    return arg, os.path.join(arg, "libtsbrdf.so")
+
+
+def uptime():
+    try:
+        return subprocess.check_output(["uptime"], text=True).strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "load average: %.2f, %.2f, %.2f" % os.getloadavg()
+
+
+# ---------------------------------------------------------------- library
+
+class Material(ctypes.Structure):
+    _fields_ = [("c", ctypes.c_double), ("n", ctypes.c_double * 3),
+                ("k", ctypes.c_double * 3), ("rho_d", ctypes.c_double * 3),
+                ("s", ctypes.c_double * 3), ("effects", ctypes.c_uint)]
+
+
+class Model(ctypes.Structure):
+    _fields_ = [("mat", Material), ("path", ctypes.c_int), ("norm", ctypes.c_double),
+                ("fresnel_src", ctypes.c_int * 3)]
+
+
+FRESNEL, MASKING, DIFFUSE = 1, 2, 4
+
+
+def load_library(path):
+    lib = ctypes.CDLL(os.path.abspath(path))
+    lib.tsb_version.restype = ctypes.c_char_p
+    lib.tsb_preset_find.restype = ctypes.c_void_p
+    lib.tsb_preset_find.argtypes = [ctypes.c_char_p]
+    lib.tsb_preset_material.argtypes = [ctypes.c_void_p, ctypes.POINTER(Material)]
+    lib.tsb_model_init.argtypes = [ctypes.POINTER(Model), ctypes.POINTER(Material),
+                                   ctypes.c_int]
+    lib.tsb_eval_n.argtypes = [ctypes.POINTER(Model), ctypes.c_size_t, ctypes.c_void_p,
+                               ctypes.c_void_p, ctypes.c_void_p]
+    return lib
+
+
+def make_model(lib, name):
+    preset = lib.tsb_preset_find(name.encode())
+    if not preset:
+        raise SystemExit("no preset %s in the library" % name)
+    model, mat = Model(), Material()
+    if lib.tsb_preset_material(preset, ctypes.byref(mat)) != 0 or \
+            lib.tsb_model_init(ctypes.byref(model), ctypes.byref(mat), 0) != 0:
+        raise SystemExit("cannot make the model of %s" % name)
+    return model
+
+
+def eval_n(lib, model, wi, wo, rho, lo=0, hi=None):
+    """tsb_eval_n on pairs lo..hi-1 of the (N, 3) arrays, into rho (N, 3)."""
+    hi = len(wi) if hi is None else hi
+    stride = wi.strides[0]
+    st = lib.tsb_eval_n(ctypes.byref(model), hi - lo, wi.ctypes.data + lo * stride,
+                        wo.ctypes.data + lo * stride, rho.ctypes.data + lo * rho.strides[0])
+    if st != 0:
+        raise SystemExit("tsb_eval_n returned status %d" % st)
+
+
+def eval_n_threads(lib, model, wi, wo, rho, threads):
+    cuts = [len(wi) * t // threads for t in range(threads + 1)]
+    ts = [threading.Thread(target=eval_n, args=(lib, model, wi, wo, rho, a, b))
+          for a, b in zip(cuts, cuts[1:])]
+    for t in ts:
+        t.start()
+    for t in ts:
+        t.join()
+
+
+# ---------------------------------------------------------------- Dr.Jit
+
+def fresnel(dr, cos_i, n, k):
+    """tsb_fresnel_inline of src/core/fresnel.h with selects for branches."""
+    if n == 1.0 and k == 0.0:
+        return dr.zeros(type(cos_i), dr.width(cos_i))
+    c = dr.clip(cos_i, 0.0, 1.0)
+    s2 = (1.0 - c) * (1.0 + c)
+    t0 = ((n - 1.0) * (n + 1.0) - k * k) + c * c
+    a2b2 = dr.sqrt(t0 * t0 + 4.0 * n * n * k * k)
+    first_a = t0 >= 0.0
+    ra = dr.sqrt(0.5 * (a2b2 + t0))
+    rb = dr.sqrt(0.5 * (a2b2 - t0))
+    a = dr.select(first_a, ra, dr.select(rb > 0.0, n * k / rb, 0.0))
+    b = dr.select(first_a, dr.select(ra > 0.0, n * k / ra, 0.0), rb)
+    ap, b2 = a + c, b * b
+    near = (a >= 0.5 * c) & (a <= 2.0 * c) & (ap > 0.0)
+    am = dr.select(near, ((n - 1.0) * (n + 1.0) - k * k + b2) / ap, a - c)
+    rs_den = ap * ap + b2
+    rs = dr.select(rs_den > 0.0, (am * am + b2) / rs_den, 1.0)
+    u, v, bc2 = a * c - s2, a * c + s2, b2 * c * c
+    rp_den = v * v + bc2
+    rp = dr.select(rp_den > 0.0, rs * (u * u + bc2) / rp_den, rs)
+    return 0.5 * (rs + rp)
+
+
+def drjit_rho(dr, mat, wi, wo, alpha_form):
+    """rho of eq. (12), the plain formula, channels R, G, B (Float64 each)."""
+    wi = dr.normalize(wi)
+    wo = dr.normalize(wo)
+    h = dr.normalize(wi + wo)
+    cos_i, cos_o, cos_h = wi.z, wo.z, h.z
+    cos_d = dr.dot(wi, h)
+    if alpha_form == "atan2":
+        alpha = dr.atan2(dr.sqrt(h.x * h.x + h.y * h.y), h.z)
+    else:
+        alpha = dr.acos(dr.clip(cos_h, -1.0, 1.0))
+    t = (mat.c / DEG) * alpha  # c alpha_deg
+    D = dr.exp(-t * t)
+    if mat.effects & MASKING:
+        m = 2.0 * cos_h / cos_d
+        G = dr.minimum(1.0, dr.minimum(m * cos_o, m * cos_i))
+    else:
+        G = 1.0
+    spec = G * D / (cos_i * cos_o)
+    above = (cos_i > 0.0) & (cos_o >= 0.0)
+    F = {}
+    out = []
+    for ch in range(3):
+        nk = (mat.n[ch], mat.k[ch])
+        if nk not in F:
+            F[nk] = fresnel(dr, cos_d, *nk) if mat.effects & FRESNEL else 1.0
+        rd = mat.rho_d[ch] if mat.effects & DIFFUSE else 0.0
+        out.append(dr.select(above, rd + mat.s[ch] * F[nk] * spec, 0.0))
+    return out
+
+
+class LongDouble:
+    """Stands in for drjit in drjit_rho: one pair in numpy's long double
+    (x87 extended, 11 more bits), to say which evaluator is off where they
+    differ most."""
+
+    class Vec:
+        def __init__(self, x, y, z):
+            self.x, self.y, self.z = x, y, z
+
+        def __add__(self, o):
+            return LongDouble.Vec(self.x + o.x, self.y + o.y, self.z + o.z)
+
+    def __init__(self, np):
+        self.np = np
+        self.sqrt, self.exp, self.acos = np.sqrt, np.exp, np.arccos
+        self.atan2, self.minimum, self.select = np.arctan2, np.minimum, np.where
+
+    def vec(self, v):
+        return self.Vec(*(self.np.longdouble(c) for c in v))
+
+    def clip(self, x, lo, hi):
+        return self.np.clip(x, self.np.longdouble(lo), self.np.longdouble(hi))
+
+    def dot(self, a, b):
+        return a.x * b.x + a.y * b.y + a.z * b.z
+
+    def normalize(self, v):
+        r = self.sqrt(self.dot(v, v))
+        return self.Vec(v.x / r, v.y / r, v.z / r)
+
+    def zeros(self, t, n):
+        return self.np.longdouble(0.0)
+
+    def width(self, x):
+        return 1
+
+
+# ---------------------------------------------------------------- timing
+
+def timed(fn, runs):
+    """(median wall seconds, median process CPU seconds) of runs calls."""
+    wall, cpu = [], []
+    for _ in range(runs):
+        w0, c0 = time.perf_counter(), time.process_time()
+        fn()
+        wall.append(time.perf_counter() - w0)
+        cpu.append(time.process_time() - c0)
+    return statistics.median(wall), statistics.median(cpu)
+
+
+def rel_diff(np, mat, got, ref, wi, wo):
+    """(max, median) relative difference over all channels, and a line on
+    the pair with the max (where it is, and how far each evaluator is there
+    from the same formula in long double) and on how many values differ by
+    more than 1e-14."""
+    r = np.abs(got - ref) / np.where(ref > 0.0, ref, 1.0)
+    j = np.unravel_index(np.argmax(r), r.shape)[0]
+    s = wi[j] + wo[j]
+    alpha = np.degrees(np.arctan2(np.hypot(s[0], s[1]), s[2]))
+    ld = LongDouble(np)
+    exact = np.array(drjit_rho(ld, mat, ld.vec(wi[j]), ld.vec(wo[j]), "atan2"),
+                     dtype=np.longdouble)
+
+    def off(v):
+        return float(np.max(np.abs(v.astype(np.longdouble) - exact) / exact))
+    note = ("worst pair: cos psi %.3g, cos th %.3g, |w_i + w_o| %.3g, alpha %.2f deg; "
+            "there, from long double: tsb_eval_n %.2e, Dr.Jit %.2e; "
+            "%d of %d values differ by more than 1e-14" %
+            (wi[j, 2], wo[j, 2], np.linalg.norm(s), alpha, off(ref[j]), off(got[j]),
+             int((r > 1e-14).sum()), r.size))
+    return float(r.max()), float(np.median(r)), note
+
+
+def llvm_target(hist):
+    """'<8 x double>, znver3' from the IR of a kernel in the history."""
+    import re
+    ir = hist[0]["ir"].getvalue() if hist else ""
+    width = sorted(set(re.findall(r"<(\d+) x double>", ir)), key=int)
+    cpu = re.findall(r'"target-cpu"="([^"]*)"', ir)
+    return "%s x double, target-cpu %s" % ("/".join(width) or "?", cpu[0] if cpu else "?")
+
+
+def main(argv):
+    if len(argv) < 2 or argv[1] in ("-h", "--help"):
+        log(__doc__)
+        return 2
+    build, libpath = paths(argv[1])
+    n = int(float(argv[2])) if len(argv) > 2 else 1000000
+    if "DRJIT_LIBLLVM_PATH" not in os.environ:
+        llvm = find_llvm19()
+        if llvm is None:
+            log("no libLLVM 19 found (apt-get install libllvm19); "
+                "Dr.Jit's LLVM backend cannot run")
+            return 1
+        os.environ["DRJIT_LIBLLVM_PATH"] = llvm
+    try:
+        import drjit as dr
+        import numpy as np
+    except ImportError as e:
+        py = None if os.environ.get("TSB_DRJIT_BATCH_VENV") else ensure_venv(build)
+        if py is None:
+            log("cannot import drjit and numpy (%s)" % e)
+            return 1
+        os.environ["TSB_DRJIT_BATCH_VENV"] = py  # once: no loop
+        os.execv(py, [py, os.path.abspath(__file__)] + argv[1:])
+    from drjit.llvm import Array3f64, Float64
+
+    load0 = uptime()
+    lib = load_library(libpath)
+    if not dr.has_backend(dr.JitBackend.LLVM):
+        log("Dr.Jit's LLVM backend is not available (DRJIT_LIBLLVM_PATH=%s)" %
+            os.environ["DRJIT_LIBLLVM_PATH"])
+        return 1
+    log("libtsbrdf %s (%s); drjit %s, LLVM %s (%s), numpy %s, Python %s" %
+        (lib.tsb_version().decode(), libpath, dr.__version__,
+         ".".join(map(str, dr.detail.llvm_version())), os.environ["DRJIT_LIBLLVM_PATH"],
+         np.__version__, sys.version.split()[0]))
+    log("%d pairs, medians of %d runs; start: %s" % (n, RUNS, load0))
+
+    rng = np.random.default_rng(SEED)
+
+    def dirs():
+        z = rng.random(n)
+        ph = rng.uniform(0.0, 2.0 * np.pi, n)
+        r = np.sqrt(1.0 - z * z)
+        return np.ascontiguousarray(np.stack([r * np.cos(ph), r * np.sin(ph), z], axis=1))
+    wi, wo = dirs(), dirs()
+    dwi = Array3f64(Float64(wi[:, 0]), Float64(wi[:, 1]), Float64(wi[:, 2]))
+    dwo = Array3f64(Float64(wo[:, 0]), Float64(wo[:, 1]), Float64(wo[:, 2]))
+    dr.eval(dwi, dwo)
+    dr.sync_thread()
+
+    dr.set_flag(dr.JitFlag.KernelHistory, True)
+    variants = ("acos", "atan2")
+    target = None
+    rows = []
+    for name in MATERIALS:
+        model = make_model(lib, name)
+        ref = np.empty((n, 3))
+        eval_n(lib, model, wi, wo, ref)  # warm-up
+        c1 = timed(lambda: eval_n(lib, model, wi, wo, ref), RUNS)
+        got2 = np.empty((n, 3))
+        c2 = timed(lambda: eval_n_threads(lib, model, wi, wo, got2, 2), RUNS)
+        rows.append((name, "tsb_eval_n (ctypes)", c1, c2, None, None, None))
+        for form in variants:
+            def run():
+                out = drjit_rho(dr, model.mat, dwi, dwo, form)
+                dr.eval(out)
+                dr.sync_thread()
+                return out
+            dr.set_thread_count(1)
+            dr.kernel_history()  # clears it
+            w0 = time.perf_counter()
+            out = run()
+            first = time.perf_counter() - w0
+            hist = [k for k in dr.kernel_history() if k["size"] == n]
+            got = np.stack([np.array(o) for o in out], axis=1)
+            del out
+            d1 = timed(run, RUNS)
+            dr.set_thread_count(2)
+            run()
+            d2 = timed(run, RUNS)
+            compiled = "; ".join("%s codegen %.1f ms, LLVM %.1f ms, run %.1f ms" %
+                                 ("disk cache" if k["cache_disk"] else
+                                  "memory cache" if k["cache_hit"] else "compiled",
+                                  k["codegen_time"], k["backend_time"],
+                                  k["execution_time"]) for k in hist)
+            diff = rel_diff(np, model.mat, got, ref, wi, wo)
+            rows.append((name, "Dr.Jit Float64, " + form, d1, d2, first, diff,
+                         compiled + "\n    " + diff[2]))
+            target = target or llvm_target(hist)
+
+    log("")
+    log("| material | evaluator | 1 thread M/s wall / cpu | 2 threads M/s wall / cpu | "
+        "tsb_eval_n speed / its, 1 thread | first call | max rel diff | median rel diff |")
+    log("|---|---|---:|---:|---:|---:|---:|---:|")
+    base = None
+    for name, what, t1, t2, first, diff, _ in rows:
+        if first is None:
+            base = t1[0]
+        log("| %s | %s | %.1f / %.1f | %.1f / %.1f | %s | %s | %s | %s |" %
+            (name, what, n / t1[0] * 1e-6, n / t1[1] * 1e-6, n / t2[0] * 1e-6,
+             n / t2[1] * 1e-6, "%.2f" % (t1[0] / base) if first is not None else "1",
+             "%.0f ms" % (first * 1e3) if first is not None else "",
+             "%.2e" % diff[0] if diff else "", "%.2e" % diff[1] if diff else ""))
+    log("")
+    for name, what, _, _, first, _, compiled in rows:
+        if first is not None:
+            log("%s, %s, first call: %s" % (name, what, compiled))
+    log("Dr.Jit's kernels: %s" % target)
+    log("end: %s" % uptime())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

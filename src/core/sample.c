@@ -78,7 +78,8 @@ static void lobes_of(const tsb_model *m, double cos_i, lobes *l)
     double K = k * k * (0.25 * TSB_PI * TSB_PI);
     l->k2 = k * k;
     if (K > 0.0) {
-        l->T = -expm1(-K);
+        /* 1 - exp(-K) loses nothing for K > 1 and costs less than expm1 */
+        l->T = K > 1.0 ? 1.0 - exp(-K) : -expm1(-K);
         l->KT = K / l->T;
     } else {
         l->k2 = 0.0;

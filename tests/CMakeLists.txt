@@ -48,6 +48,13 @@ foreach(_t IN LISTS _tsb_tests)
   tsb_test(${_n} ${_t})
 endforeach()
 
+# test_sample runs its 360 chi-square cases of 10^6 samples on OpenMP
+# threads (seeded per case: the same results for any thread count); the
+# library it tests stays without OpenMP's compile flags.
+if(OpenMP_C_FOUND)
+  target_link_libraries(test_sample PRIVATE OpenMP::OpenMP_C)
+endif()
+
 # The fuzz targets' functions, run on the seed corpus and on every crash the
 # fuzzers found (tests/fuzz/regressions), in every build.
 target_sources(test_fuzz_regressions PRIVATE fuzz/fuzz_merl_read.c

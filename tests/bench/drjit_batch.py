@@ -15,7 +15,7 @@ cannot drift), it times
     alpha = acos(h.z), cos psi' = w_i . h, D = exp(-(c alpha_deg)^2),
     G = min(1, 2 cos_h cos_th / cos_d, 2 cos_h cos_psi / cos_d) (Blinn's
     form, equal to Table I), F the unpolarized conductor Fresnel of
-    src/core/fresnel.h, rho = rho_d + s F G D / (cos psi cos th), once per
+    src/core/fresnel.c, rho = rho_d + s F G D / (cos psi cos th), once per
     distinct (n, k) for F; also with alpha = atan2(|h_xy|, h_z).
 Each timing is the median of RUNS calls after a warm-up; a Dr.Jit call
 includes tracing the expression, launching the kernel and waiting for it
@@ -163,7 +163,7 @@ def eval_n_threads(lib, model, wi, wo, rho, threads):
 # ---------------------------------------------------------------- Dr.Jit
 
 def fresnel(dr, cos_i, n, k):
-    """tsb_fresnel_inline of src/core/fresnel.h with selects for branches."""
+    """tsb_fresnel of src/core/fresnel.c with selects for branches."""
     if n == 1.0 and k == 0.0:
         return dr.zeros(type(cos_i), dr.width(cos_i))
     c = dr.clip(cos_i, 0.0, 1.0)

@@ -102,7 +102,19 @@ TSB_FAST_INLINE double tsb_fast_err(double k2, double alpha, double t2, double i
     return 2e-15 + 1e-15 * inv_ls + 1e-15 * t2 + 1.6e-15 * k2 * alpha * inv_ls;
 }
 
-/* The pair's geometry and D q. k2 = (c per radian)^2. Returns 1 when the
+/* How tsb_fast_pair normalizes: */
+enum {
+    TSB_FAST_ANY = 0,  /* any length: two square roots, one division      */
+    TSB_FAST_UNIT = 1, /* |l^2 - 1| < 1e-8 (else not good): 1 / l by one
+                        * Newton step from 1, 1.5 - l^2 / 2, whose error
+                        * (3/8) (l^2 - 1)^2 is below 4e-17               */
+    TSB_FAST_EITHER = 2 /* the one of the two the lengths call for (a
+                        * branch: for one pair at a time)                 */
+};
+
+/* The pair's geometry and D q, normalized as unit says (a constant where
+ * inlined, so that each batch loop has one form). k2 = (c per radian)^2.
+ * Returns 1 when the
  * fast path holds for the pair: both lengths in [1e-100, 1e100], both
  * directions above 1e-100 (in z of the unit vector), |w_i + w_o|^2 > 0.01
  * (near w_i = -w_o the last bits of the unit vectors become relative
@@ -111,18 +123,27 @@ TSB_FAST_INLINE double tsb_fast_err(double k2, double alpha, double t2, double i
  * relative difference of D q from the careful path (tsb_fast_fresnel
  * bounds F's). Else *below = 1 when a direction is clearly below the
  * horizon (rho = 0 without more work). */
-TSB_FAST_INLINE int tsb_fast_pair(double k2, int masking, double ix, double iy,
-                                  double iz, double ox, double oy, double oz,
-                                  double *cos_d, double *dq, double *err,
-                                  int *below)
+TSB_FAST_INLINE int tsb_fast_pair(double k2, int masking, int unit, double ix,
+                                  double iy, double iz, double ox, double oy,
+                                  double oz, double *cos_d, double *dq,
+                                  double *err, int *below)
 {
     const double tiny = 1e-100;
     double li2 = ix * ix + iy * iy + iz * iz;
     double lo2 = ox * ox + oy * oy + oz * oz;
     /* & not &&: no branches, so that the batch loop vectorizes */
     int good = (li2 > 1e-200) & (li2 < 1e200) & (lo2 > 1e-200) & (lo2 < 1e200);
-    double li = sqrt(li2), lo = sqrt(lo2);
-    double inv = 1.0 / (li * lo), ri = lo * inv, ro = li * inv;
+    int near = (fabs(li2 - 1.0) < 1e-8) & (fabs(lo2 - 1.0) < 1e-8);
+    double ri, ro;
+    if (unit == TSB_FAST_UNIT || (unit == TSB_FAST_EITHER && near)) {
+        good = good & near;
+        ri = 1.5 - 0.5 * li2;
+        ro = 1.5 - 0.5 * lo2;
+    } else {
+        double li = sqrt(li2), lo = sqrt(lo2), inv = 1.0 / (li * lo);
+        ri = lo * inv;
+        ro = li * inv;
+    }
     ix *= ri; iy *= ri; iz *= ri;
     ox *= ro; oy *= ro; oz *= ro;
     *below = good & ((iz < -tiny) | (oz < -tiny));

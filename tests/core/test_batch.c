@@ -91,6 +91,17 @@ static void random_pairs(void **state)
     tsb_model m;
     model_of(&m, "paper-al", -1.0, TSB_EFFECTS_ALL);
     compare(&m, big, wi, wo);
+    /* unit vectors, which tsb_eval normalizes by a Newton step, and
+     * lengths about the edge of that (|l^2 - 1| near 1e-8) */
+    const double edge[4] = { 1.0, 1.0 + 0.99e-8, 1.0 - 1.01e-8, 1.0 + 5e-9 };
+    for (size_t j = 0; j < big; ++j) {
+        double li = sqrt(wi[j].x * wi[j].x + wi[j].y * wi[j].y + wi[j].z * wi[j].z);
+        double lo = sqrt(wo[j].x * wo[j].x + wo[j].y * wo[j].y + wo[j].z * wo[j].z);
+        double a = sqrt(edge[j % 4]) / li, b = sqrt(edge[(j / 4) % 4]) / lo;
+        wi[j].x *= a; wi[j].y *= a; wi[j].z *= a;
+        wo[j].x *= b; wo[j].y *= b; wo[j].z *= b;
+    }
+    compare(&m, big, wi, wo);
     /* every preset, a sharp and a broad lobe, every effects setting */
     for (size_t p = 0; p < tsb_preset_count(); ++p) {
         const double cs[3] = { -1.0, 0.5, 0.02 };

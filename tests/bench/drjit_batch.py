@@ -37,13 +37,15 @@ DRJIT_LIBLLVM_PATH is set to Debian's libLLVM 19 (apt-get install
 libllvm19) unless already set. BUILD may also be the library file itself.
 """
 import ctypes
-import glob
 import os
 import statistics
 import subprocess
 import sys
 import threading
 import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from pyenv import ensure_venv, find_llvm19  # noqa: E402
 
 RUNS = 7
 SEED = 20260112
@@ -53,37 +55,6 @@ DEG = 3.141592653589793 / 180.0
 
 def log(*a):
     print(*a, flush=True)
-
-
-def ensure_venv(build):
-    """The python of BUILD/venv with drjit and numpy, created once (as
-    ensure_venv in tests/io/rgl_mitsuba.py, which adds mitsuba), or None."""
-    venv = os.path.join(build, "venv")
-    py = os.path.join(venv, "bin", "python")
-    probe = [py, "-c", "import drjit, numpy"]
-    if os.path.exists(py) and subprocess.call(probe, stderr=subprocess.DEVNULL) == 0:
-        return py
-    log("creating %s and installing drjit numpy from PyPI" % venv)
-    try:
-        subprocess.check_call([sys.executable, "-m", "venv", venv])
-        subprocess.check_call([py, "-m", "pip", "install", "-q", "drjit", "numpy"],
-                              timeout=900)
-    except (subprocess.CalledProcessError, subprocess.TimeoutExpired, OSError) as e:
-        log("cannot install drjit into %s: %s" % (venv, e))
-        return None
-    return py if subprocess.call(probe) == 0 else None
-
-
-def find_llvm19():
-    """Debian's libLLVM 19 (the same search as tests/io/rgl_mitsuba.py)."""
-    pats = ["/usr/lib/x86_64-linux-gnu/libLLVM.so.19*", "/usr/lib/x86_64-linux-gnu/libLLVM-19.so*",
-            "/usr/lib/llvm-19/lib/libLLVM*.so*", "/usr/lib64/libLLVM*19*.so*",
-            "/usr/local/lib/libLLVM*19*.so*"]
-    for p in pats:
-        hits = sorted(glob.glob(p))
-        if hits:
-            return hits[0]
-    return None
 
 
 def paths(arg):
@@ -316,7 +287,7 @@ def main(argv):
         import drjit as dr
         import numpy as np
     except ImportError as e:
-        py = None if os.environ.get("TSB_DRJIT_BATCH_VENV") else ensure_venv(build)
+        py = None if os.environ.get("TSB_DRJIT_BATCH_VENV") else ensure_venv(build, ["drjit", "numpy"], log)
         if py is None:
             log("cannot import drjit and numpy (%s)" % e)
             return 1

@@ -76,6 +76,20 @@ static void model_of(tsb_model *m, const char *preset, double c, unsigned effect
     assert_int_equal(tsb_model_init(m, &mat, TSB_PATH_VECTOR), TSB_OK);
 }
 
+/* The k-th of the models every case runs through: each preset with its
+ * own c, a sharp (c = 0.5) and a broad (c = 0.02) lobe, each effects
+ * setting. 0 past the last. */
+#define N_C 3
+static int model_at(size_t k, tsb_model *m)
+{
+    const double cs[N_C] = { -1.0, 0.5, 0.02 };
+    size_t e = k % (TSB_EFFECTS_ALL + 1), ci = k / (TSB_EFFECTS_ALL + 1) % N_C;
+    size_t p = k / (TSB_EFFECTS_ALL + 1) / N_C;
+    if (p >= tsb_preset_count()) return 0;
+    model_of(m, tsb_preset_at(p)->name, cs[ci], (unsigned)e);
+    return 1;
+}
+
 static void random_pairs(void **state)
 {
     (void)state;
@@ -103,14 +117,8 @@ static void random_pairs(void **state)
     }
     compare(&m, big, wi, wo);
     /* every preset, a sharp and a broad lobe, every effects setting */
-    for (size_t p = 0; p < tsb_preset_count(); ++p) {
-        const double cs[3] = { -1.0, 0.5, 0.02 };
-        for (int ci = 0; ci < 3; ++ci)
-            for (unsigned e = 0; e <= TSB_EFFECTS_ALL; ++e) {
-                model_of(&m, tsb_preset_at(p)->name, cs[ci], e);
-                compare(&m, small, wi + (p * 24 + ci * 8 + e) * 1000, wo);
-            }
-    }
+    for (size_t k = 0; model_at(k, &m); ++k)
+        compare(&m, small, wi + k * 1000, wo);
     free(wi);
     free(wo);
 }
@@ -222,18 +230,12 @@ static void hard_cases(void **state)
         v3(-0.6, 0, -0.8), v3(sg, 0, -1e-300), v3(0, 1, 0),
     };
     const size_t n = sizeof wi / sizeof wi[0];
-    for (size_t p = 0; p < tsb_preset_count(); ++p) {
-        const double cs[3] = { -1.0, 0.5, 0.02 };
-        for (int ci = 0; ci < 3; ++ci)
-            for (unsigned e = 0; e <= TSB_EFFECTS_ALL; ++e) {
-                tsb_model m;
-                model_of(&m, tsb_preset_at(p)->name, cs[ci], e);
-                compare(&m, n, wi, wo);
-                for (size_t j = 0; j < n; ++j) compare(&m, 1, wi + j, wo + j);
-            }
+    tsb_model m;
+    for (size_t k = 0; model_at(k, &m); ++k) {
+        compare(&m, n, wi, wo);
+        for (size_t j = 0; j < n; ++j) compare(&m, 1, wi + j, wo + j);
     }
     /* the overflow case: DBL_MAX and TSB_ERR_OVERFLOW, as tsb_eval */
-    tsb_model m;
     model_of(&m, "paper-al", -1.0, TSB_EFFECTS_ALL);
     double rho[3];
     assert_int_equal(tsb_eval_n(&m, 1, wi + 6, wo + 6, rho), TSB_ERR_OVERFLOW);
@@ -267,35 +269,28 @@ static void sample_rho(void **state)
     (void)state;
     tsb_rng r = { 77 };
     double worst = 0.0;
-    for (size_t p = 0; p < tsb_preset_count(); ++p) {
-        const double cs[3] = { -1.0, 0.5, 0.02 };
-        for (int ci = 0; ci < 3; ++ci)
-            for (unsigned e = 0; e <= TSB_EFFECTS_ALL; ++e) {
-                tsb_model m;
-                model_of(&m, tsb_preset_at(p)->name, cs[ci], e);
-                for (int j = 0; j < 4000; ++j) {
-                    tsb_vec3 wi = rand_dir(&r, 1), wo;
-                    if (j % 8 == 0) wi.z *= 1e-4; /* near grazing */
-                    double pdf, rho[3], ref[3];
-                    double u1 = tsb_rng_unit(&r), u2 = tsb_rng_unit(&r),
-                           u3 = tsb_rng_unit(&r);
-                    tsb_status st = tsb_sample_dir(&m, wi, u1, u2, u3, &wo, &pdf, rho);
-                    if (wo.z < 0.0) {
-                        assert_int_equal(st, TSB_OK);
-                        assert_true(rho[0] == 0.0 && rho[1] == 0.0 && rho[2] == 0.0);
-                        continue;
-                    }
-                    assert_int_equal(st, tsb_eval_careful(&m, wi, wo, ref));
-                    double e3 = rel3(rho, ref);
-                    if (e3 > 1e-13)
-                        print_error("%s c %g effects %u: w_i (%.17g %.17g %.17g) w_o "
-                                    "(%.17g %.17g %.17g): %.17g vs %.17g\n",
-                                    tsb_preset_at(p)->name, m.mat.c, e, wi.x, wi.y, wi.z,
-                                    wo.x, wo.y, wo.z, rho[0], ref[0]);
-                    if (e3 > worst) worst = e3;
-                }
+    tsb_model m;
+    for (size_t k = 0; model_at(k, &m); ++k)
+        for (int j = 0; j < 4000; ++j) {
+            tsb_vec3 wi = rand_dir(&r, 1), wo;
+            if (j % 8 == 0) wi.z *= 1e-4; /* near grazing */
+            double pdf, rho[3], ref[3];
+            double u1 = tsb_rng_unit(&r), u2 = tsb_rng_unit(&r), u3 = tsb_rng_unit(&r);
+            tsb_status st = tsb_sample_dir(&m, wi, u1, u2, u3, &wo, &pdf, rho);
+            if (wo.z < 0.0) {
+                assert_int_equal(st, TSB_OK);
+                assert_true(rho[0] == 0.0 && rho[1] == 0.0 && rho[2] == 0.0);
+                continue;
             }
-    }
+            assert_int_equal(st, tsb_eval_careful(&m, wi, wo, ref));
+            double e3 = rel3(rho, ref);
+            if (e3 > 1e-13)
+                print_error("model %zu (c %g effects %u): w_i (%.17g %.17g %.17g) w_o "
+                            "(%.17g %.17g %.17g): %.17g vs %.17g\n",
+                            k, m.mat.c, m.mat.effects, wi.x, wi.y, wi.z, wo.x, wo.y, wo.z,
+                            rho[0], ref[0]);
+            if (e3 > worst) worst = e3;
+        }
     printf("tsb_sample_dir rho vs the careful path: worst %.3g\n", worst);
     assert_true(worst <= 1e-13);
 }

@@ -22,11 +22,13 @@ Exit status: 0 all passed, 1 a check failed, 77 (ctest's SKIP) when mitsuba
 cannot be installed or imported, or when part 2 cannot run (no libLLVM 19)
 after part 1 passed: a check that did not run never passes.
 """
-import glob
 import os
 import subprocess
 import sys
 import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from pyenv import ensure_venv, find_llvm19  # noqa: E402
 
 SKIP = 77
 N_PAIRS = 100000
@@ -35,37 +37,6 @@ PSI = (10.0, 45.0, 75.0)
 
 def log(*a):
     print(*a, flush=True)
-
-
-def ensure_venv(build):
-    venv = os.path.join(build, "venv")
-    py = os.path.join(venv, "bin", "python")
-    probe = [py, "-c", "import mitsuba, drjit, numpy"]
-    if os.path.exists(py) and subprocess.call(probe, stderr=subprocess.DEVNULL) == 0:
-        return py
-    log("creating %s and installing mitsuba drjit numpy from PyPI" % venv)
-    try:
-        subprocess.check_call([sys.executable, "-m", "venv", venv])
-        subprocess.check_call([py, "-m", "pip", "install", "-q", "mitsuba", "drjit",
-                               "numpy"], timeout=900)
-    except (subprocess.CalledProcessError, subprocess.TimeoutExpired, OSError) as e:
-        log("SKIPPED: cannot install mitsuba into %s: %s" % (venv, e))
-        return None
-    if subprocess.call(probe) != 0:
-        log("SKIPPED: mitsuba installed but cannot be imported")
-        return None
-    return py
-
-
-def find_llvm19():
-    pats = ["/usr/lib/x86_64-linux-gnu/libLLVM.so.19*", "/usr/lib/x86_64-linux-gnu/libLLVM-19.so*",
-            "/usr/lib/llvm-19/lib/libLLVM*.so*", "/usr/lib64/libLLVM*19*.so*",
-            "/usr/local/lib/libLLVM*19*.so*"]
-    for p in pats:
-        hits = sorted(glob.glob(p))
-        if hits:
-            return hits[0]
-    return None
 
 
 def materials(bake):
@@ -214,7 +185,8 @@ def main():
         log("usage: rgl_mitsuba.py [--sizes] RGL_BAKE BUILD_DIR")
         return 2
     bake, build = os.path.abspath(args[0]), os.path.abspath(args[1])
-    py = ensure_venv(build)
+    py = ensure_venv(build, ["mitsuba", "drjit", "numpy"],
+                     lambda m: log("SKIPPED: " + m))
     if py is None:
         return SKIP
     if os.path.realpath(sys.prefix) != os.path.realpath(os.path.join(build, "venv")):

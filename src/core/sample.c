@@ -170,6 +170,35 @@ static int rho_of_geom(const tsb_model *m, const lobes *l, const double i[3],
     return tsb_fast_channels(m, 0.5 * g->ls, g->D * q, err, rho);
 }
 
+/* sin a and cos a for |a| <= pi/2 by their Taylor series to a^23 and a^22
+ * (the first term left out is below 2e-17 there): the range needs none of
+ * libm's argument reduction, and the two sincos calls were 15% of a
+ * sample. */
+static void sincos_half(double a, double *s, double *c)
+{
+    double x = a * a;
+    *c = 1.0 + x * (-1.0 / 2 + x * (1.0 / 24 + x * (-1.0 / 720 + x * (1.0 / 40320 +
+         x * (-1.0 / 3628800 + x * (1.0 / 479001600 + x * (-1.0 / 87178291200.0 +
+         x * (1.0 / 20922789888000.0 + x * (-1.0 / 6402373705728000.0 +
+         x * (1.0 / 2432902008176640000.0 + x * (-1.0 / 1.1240007277776077e21)))))))))));
+    *s = a * (1.0 + x * (-1.0 / 6 + x * (1.0 / 120 + x * (-1.0 / 5040 + x * (1.0 / 362880 +
+         x * (-1.0 / 39916800 + x * (1.0 / 6227020800.0 + x * (-1.0 / 1307674368000.0 +
+         x * (1.0 / 355687428096000.0 + x * (-1.0 / 121645100408832000.0 +
+         x * (1.0 / 51090942171709440000.0 + x * (-1.0 / 2.585201673888498e22))))))))))));
+}
+
+/* sin and cos of phi = 2 pi u, u in [0, 1): of b = pi u - pi/2 in
+ * [-pi/2, pi/2), then sin(pi u) = cos b, cos(pi u) = -sin b and the double
+ * angle. */
+static void sincos_turn(double u, double *s, double *c)
+{
+    double sb, cb;
+    sincos_half(TSB_PI * u - 0.5 * TSB_PI, &sb, &cb);
+    double sh = cb, ch = -sb; /* of pi u */
+    *s = 2.0 * sh * ch;
+    *c = (ch - sh) * (ch + sh);
+}
+
 /* The facet lobe: h from (u2, u3), w_o its reflection of w_i. */
 static void sample_facet(const lobes *l, const double i[3], double u2,
                          double u3, double o[3])
@@ -180,9 +209,10 @@ static void sample_facet(const lobes *l, const double i[3], double u2,
     else
         alpha = 0.5 * TSB_PI * sqrt(u2);
     if (!(alpha <= 0.5 * TSB_PI)) alpha = 0.5 * TSB_PI;
-    double phi = 2.0 * TSB_PI * u3;
-    double sa = sin(alpha), ca = cos(alpha);
-    double h[3] = { sa * cos(phi), sa * sin(phi), ca };
+    double sa, ca, sp, cp;
+    sincos_half(alpha, &sa, &ca);
+    sincos_turn(u3, &sp, &cp);
+    double h[3] = { sa * cp, sa * sp, ca };
     double d = i[0] * h[0] + i[1] * h[1] + i[2] * h[2];
     for (int c = 0; c < 3; ++c) o[c] = 2.0 * d * h[c] - i[c];
 }
@@ -190,9 +220,10 @@ static void sample_facet(const lobes *l, const double i[3], double u2,
 /* The cosine lobe. u2 < 1, so cos th > 0. */
 static void sample_cosine(double u2, double u3, double o[3])
 {
-    double r = sqrt(u2), phi = 2.0 * TSB_PI * u3;
-    o[0] = r * cos(phi);
-    o[1] = r * sin(phi);
+    double r = sqrt(u2), sp, cp;
+    sincos_turn(u3, &sp, &cp);
+    o[0] = r * cp;
+    o[1] = r * sp;
     o[2] = sqrt(1.0 - u2);
 }
 

@@ -72,12 +72,12 @@ typedef struct kblock {
 } kblock;
 
 /* Pair j of the block: its geometry and D q into b. */
-TSB_FAST_INLINE void geometry(const kconst *kc, int unit, const tsb_vec3 *wi,
+TSB_FAST_INLINE void geometry(const kconst *kc, const tsb_vec3 *wi,
                               const tsb_vec3 *wo, kblock *b, int j)
 {
     double cos_d, dq, err;
     int below;
-    int good = tsb_fast_pair(kc->k2, kc->masking, unit, wi[j].x, wi[j].y, wi[j].z,
+    int good = tsb_fast_pair(kc->k2, kc->masking, 0, wi[j].x, wi[j].y, wi[j].z,
                              wo[j].x, wo[j].y, wo[j].z, &cos_d, &dq, &err, &below);
     b->cos_d[j] = good ? cos_d : 1.0;
     b->dq[j] = good ? dq : 0.0;
@@ -90,12 +90,8 @@ TSB_CLONES
 static void kernel(const kconst *kc, int nb, const tsb_vec3 *wi,
                    const tsb_vec3 *wo, kblock *b, double *rho)
 {
-    /* (normalizing unit vectors by tsb_fast_pair's Newton step instead, a
-     * block at a time after a pass that checks their lengths, was 7%
-     * slower here: the square roots are not what limits this loop) */
     TSB_SIMD
-    for (int j = 0; j < nb; ++j)
-        geometry(kc, TSB_FAST_ANY, wi, wo, b, j);
+    for (int j = 0; j < nb; ++j) geometry(kc, wi, wo, b, j);
     for (int ch = 0; ch < TSB_CHANNELS; ++ch) {
         if (kc->src[ch] != ch) continue;
         double *F = b->F[ch], *ef = b->err_F[ch];

@@ -102,18 +102,12 @@ TSB_FAST_INLINE double tsb_fast_err(double k2, double alpha, double t2, double i
     return 2e-15 + 1e-15 * inv_ls + 1e-15 * t2 + 1.6e-15 * k2 * alpha * inv_ls;
 }
 
-/* How tsb_fast_pair normalizes: */
-enum {
-    TSB_FAST_ANY = 0,  /* any length: two square roots, one division      */
-    TSB_FAST_UNIT = 1, /* |l^2 - 1| < 1e-8 (else not good): 1 / l by one
-                        * Newton step from 1, 1.5 - l^2 / 2, whose error
-                        * (3/8) (l^2 - 1)^2 is below 4e-17               */
-    TSB_FAST_EITHER = 2 /* the one of the two the lengths call for (a
-                        * branch: for one pair at a time)                 */
-};
-
-/* The pair's geometry and D q, normalized as unit says (a constant where
- * inlined, so that each batch loop has one form). k2 = (c per radian)^2.
+/* The pair's geometry and D q. k2 = (c per radian)^2. newton = 1 (for one
+ * pair at a time: a branch) normalizes a vector with |l^2 - 1| < 1e-8 by
+ * one Newton step from 1 for 1 / l, 1.5 - l^2 / 2, whose error
+ * (3/8) (l^2 - 1)^2 is below 4e-17, instead of two square roots and a
+ * division; the batch loops pass 0 (there the square roots are not what
+ * limits the loop, and a per-block length check cost more than it saved).
  * Returns 1 when the
  * fast path holds for the pair: both lengths in [1e-100, 1e100], both
  * directions above 1e-100 (in z of the unit vector), |w_i + w_o|^2 > 0.01
@@ -123,7 +117,7 @@ enum {
  * relative difference of D q from the careful path (tsb_fast_fresnel
  * bounds F's). Else *below = 1 when a direction is clearly below the
  * horizon (rho = 0 without more work). */
-TSB_FAST_INLINE int tsb_fast_pair(double k2, int masking, int unit, double ix,
+TSB_FAST_INLINE int tsb_fast_pair(double k2, int masking, int newton, double ix,
                                   double iy, double iz, double ox, double oy,
                                   double oz, double *cos_d, double *dq,
                                   double *err, int *below)
@@ -133,10 +127,8 @@ TSB_FAST_INLINE int tsb_fast_pair(double k2, int masking, int unit, double ix,
     double lo2 = ox * ox + oy * oy + oz * oz;
     /* & not &&: no branches, so that the batch loop vectorizes */
     int good = (li2 > 1e-200) & (li2 < 1e200) & (lo2 > 1e-200) & (lo2 < 1e200);
-    int near = (fabs(li2 - 1.0) < 1e-8) & (fabs(lo2 - 1.0) < 1e-8);
     double ri, ro;
-    if (unit == TSB_FAST_UNIT || (unit == TSB_FAST_EITHER && near)) {
-        good = good & near;
+    if (newton && fabs(li2 - 1.0) < 1e-8 && fabs(lo2 - 1.0) < 1e-8) {
         ri = 1.5 - 0.5 * li2;
         ro = 1.5 - 0.5 * lo2;
     } else {

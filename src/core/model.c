@@ -274,7 +274,7 @@ static int eval_fast(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
     double kr = m->mat.c / TSB_DEG, cos_d, dq, err;
     int below;
     if (!tsb_fast_pair(kr * kr, (m->mat.effects & TSB_EFFECT_MASKING) != 0,
-                       TSB_FAST_EITHER, w_i.x, w_i.y, w_i.z, w_o.x, w_o.y, w_o.z,
+                       1, w_i.x, w_i.y, w_i.z, w_o.x, w_o.y, w_o.z,
                        &cos_d, &dq, &err, &below)) {
         if (!below) return 0;
         rho[0] = rho[1] = rho[2] = 0.0;

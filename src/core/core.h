@@ -17,6 +17,10 @@
  * weights tsb_gl8_w[i] (facets.c). */
 extern const double tsb_gl8_x[4], tsb_gl8_w[4];
 
+/* out = v / |v|, 1; or 0 for a zero or non-finite v (pair.c): the one
+ * normalization of the careful path and the sampler. */
+int tsb_unit_vector(tsb_vec3 v, double out[3]);
+
 /* Fills a pair from s = w_i + w_o, d = w_o - w_i and the two cosines
  * (pair.c). */
 void tsb_pair_finish(const double s[3], const double d[3], double cos_i,

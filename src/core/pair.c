@@ -77,9 +77,12 @@ tsb_status tsb_pair_from_angles(double psi_deg, double theta_deg,
     return TSB_OK;
 }
 
-static int unit(tsb_vec3 v, double out[3])
+int tsb_unit_vector(tsb_vec3 v, double out[3])
 {
-    double l = hypot(hypot(v.x, v.y), v.z);
+    /* sqrt of the sum of squares where that cannot overflow or lose digits
+     * to underflow (the common case, and 4 times cheaper), hypot beyond */
+    double ss = v.x * v.x + v.y * v.y + v.z * v.z;
+    double l = ss > 1e-280 && ss < 1e280 ? sqrt(ss) : hypot(hypot(v.x, v.y), v.z);
     if (!isfinite(l) || !(l > 0.0)) return 0;
     out[0] = v.x / l;
     out[1] = v.y / l;
@@ -91,7 +94,7 @@ tsb_status tsb_pair_from_vectors(tsb_vec3 w_i, tsb_vec3 w_o, tsb_pair *pair)
 {
     if (!pair) return TSB_ERR_NULL;
     double i[3], o[3], s[3], d[3];
-    if (!unit(w_i, i) || !unit(w_o, o)) return TSB_ERR_DIRECTION;
+    if (!tsb_unit_vector(w_i, i) || !tsb_unit_vector(w_o, o)) return TSB_ERR_DIRECTION;
     for (int c = 0; c < 3; ++c) {
         s[c] = i[c] + o[c];
         d[c] = o[c] - i[c];
@@ -105,7 +108,7 @@ tsb_status tsb_angles_from_vectors(tsb_vec3 w_i, tsb_vec3 w_o, double *psi_deg,
 {
     if (!psi_deg || !theta_deg || !phi_deg) return TSB_ERR_NULL;
     double i[3], o[3];
-    if (!unit(w_i, i) || !unit(w_o, o)) return TSB_ERR_DIRECTION;
+    if (!tsb_unit_vector(w_i, i) || !tsb_unit_vector(w_o, o)) return TSB_ERR_DIRECTION;
     double li = hypot(i[0], i[1]), lo = hypot(o[0], o[1]);
     *psi_deg = atan2(li, i[2]) / TSB_DEG;
     *theta_deg = atan2(lo, o[2]) / TSB_DEG;

@@ -88,21 +88,6 @@ static void lobes_of(const tsb_model *m, double cos_i, lobes *l)
     }
 }
 
-/* Unit vector, or 0 for a zero or non-finite one. */
-static int unit3(tsb_vec3 v, double o[3])
-{
-    /* sqrt of the sum of squares where that cannot overflow or lose digits
-     * to underflow (the common case, and 4 times cheaper), hypot beyond */
-    double ss = v.x * v.x + v.y * v.y + v.z * v.z;
-    double l = ss > 1e-280 && ss < 1e280 ? sqrt(ss) : hypot(hypot(v.x, v.y), v.z);
-    if (!isfinite(l) || !(l > 0.0)) return 0;
-    double r = 1.0 / l;
-    o[0] = v.x * r;
-    o[1] = v.y * r;
-    o[2] = v.z * r;
-    return 1;
-}
-
 /* What the density computed of the pair, for rho (tsb_sample_dir): set
  * when the facet lobe is on and both directions are above 1e-100 with
  * |w_i + w_o|^2 > 0.01 (fast.h's conditions). */
@@ -242,7 +227,7 @@ tsb_status tsb_sample_pdf_scaled(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
     *pdf = 0.0;
     if (tsb_model_check(m) != TSB_OK) return TSB_ERR_RANGE;
     double i[3], o[3];
-    if (!unit3(w_i, i) || !unit3(w_o, o)) return TSB_ERR_DIRECTION;
+    if (!tsb_unit_vector(w_i, i) || !tsb_unit_vector(w_o, o)) return TSB_ERR_DIRECTION;
     if (!(i[2] > 0.0)) return TSB_ERR_RANGE;
     lobes l;
     lobes_of(m, i[2], &l);
@@ -265,7 +250,7 @@ tsb_status tsb_sample_dir(const tsb_model *m, tsb_vec3 w_i, double u1, double u2
     rho[0] = rho[1] = rho[2] = 0.0;
     if (tsb_model_check(m) != TSB_OK) return TSB_ERR_RANGE;
     double i[3], o[3];
-    if (!unit3(w_i, i)) return TSB_ERR_DIRECTION;
+    if (!tsb_unit_vector(w_i, i)) return TSB_ERR_DIRECTION;
     if (!(i[2] > 0.0)) return TSB_ERR_RANGE;
     if (!unit_u(u1, &u1) || !unit_u(u2, &u2) || !unit_u(u3, &u3))
         return TSB_ERR_RANGE;
@@ -276,7 +261,7 @@ tsb_status tsb_sample_dir(const tsb_model *m, tsb_vec3 w_i, double u1, double u2
     else
         sample_cosine(u2, u3, o);
     tsb_vec3 v = { o[0], o[1], o[2] };
-    if (!unit3(v, o)) { /* cannot happen: |w_o| = 1 to rounding */
+    if (!tsb_unit_vector(v, o)) { /* cannot happen: |w_o| = 1 to rounding */
         o[0] = o[1] = 0.0;
         o[2] = 1.0;
     }

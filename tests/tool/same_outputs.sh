@@ -6,7 +6,10 @@
 # means to change an output updates the sums in the same commit and says why
 # (--write makes them anew). Renewed since: the four bakes, when bins that
 # straddle the horizon became the mean over their part above it (issue 13;
-# `--horizon points` gives the bytes before).
+# `--horizon points` gives the bytes before); albedo_al.txt, when the careful
+# path and the sampler came to share one normalization (tsb_unit_vector:
+# sqrt of the sum of squares in range, hypot beyond), which moved psi = 85
+# by one ulp (0.79165158710434202 -> ...191; its quadrature error is 1.3e-5).
 set -eu
 tsbrdf=$1 sums=$2 mode=${3:-check}
 dir=$(mktemp -d "${TMPDIR:-/tmp}/tsb_same.XXXXXX")

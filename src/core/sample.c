@@ -274,6 +274,9 @@ tsb_status tsb_sample_dir(const tsb_model *m, tsb_vec3 w_i, double u1, double u2
     if (rho_of_geom(m, &l, i, o, &g, rho)) return TSB_OK;
     /* the caller's w_i, not its unit vector here: near w_i = -w_o the
      * value hangs on the last bits of the normalization, which must be
-     * tsb_eval()'s own */
-    return tsb_eval(m, w_i, *w_o, rho);
+     * tsb_eval()'s own. Where the density formed the facet geometry the
+     * fast path has had its try (its conditions are the same): the careful
+     * path at once. */
+    return l.p_spec > 0.0 ? tsb_eval_careful(m, w_i, *w_o, rho)
+                          : tsb_eval(m, w_i, *w_o, rho);
 }

@@ -187,8 +187,9 @@ static double ipow(double t, int k)
     return r;
 }
 
-static double pdf_at(integrand *f, double x, double y)
+static double pdf_at(void *ctx, double x, double y)
 {
+    integrand *f = ctx;
     double mu = x, phi = y, jac = 1.0;
     if (f->mapped) {
         mu = f->mu0 + f->dmu * ipow(x, f->mp);
@@ -206,32 +207,36 @@ static double pdf_at(integrand *f, double x, double y)
     return p * jac;
 }
 
-static double gl_cell(integrand *f, double m0, double m1, double p0, double p1)
+/* A density over a rectangle of two coordinates (pdf_at, polar_at). */
+typedef double (*field_fn)(void *ctx, double x, double y);
+
+/* 4 x 4 Gauss-Legendre over [m0, m1] x [p0, p1]. */
+static double gl_cell(field_fn fn, void *f, double m0, double m1, double p0, double p1)
 {
     double hm = 0.5 * (m1 - m0), hp = 0.5 * (p1 - p0), sum = 0.0;
     for (int a = 0; a < 4; ++a)
         for (int b = 0; b < 4; ++b)
             sum += gw[a] * gw[b] *
-                   pdf_at(f, m0 + hm * (1.0 + gx[a]), p0 + hp * (1.0 + gx[b]));
+                   fn(f, m0 + hm * (1.0 + gx[a]), p0 + hp * (1.0 + gx[b]));
     return sum * hm * hp;
 }
 
-static double adapt(integrand *f, double m0, double m1, double p0, double p1,
-                    double whole, double tol, int depth)
+static double adapt(field_fn fn, void *f, double m0, double m1, double p0,
+                    double p1, double whole, double tol, int depth)
 {
     double mm = 0.5 * (m0 + m1), pm = 0.5 * (p0 + p1);
-    double q[4] = { gl_cell(f, m0, mm, p0, pm), gl_cell(f, mm, m1, p0, pm),
-                    gl_cell(f, m0, mm, pm, p1), gl_cell(f, mm, m1, pm, p1) };
+    double q[4] = { gl_cell(fn, f, m0, mm, p0, pm), gl_cell(fn, f, mm, m1, p0, pm),
+                    gl_cell(fn, f, m0, mm, pm, p1), gl_cell(fn, f, mm, m1, pm, p1) };
     double fine = q[0] + q[1] + q[2] + q[3];
     if (depth <= 0 || fabs(fine - whole) <= tol) return fine;
     /* tol halves per level, not quarters: the cell holding w_o = -w_i,
      * where the density has an integrable 1/r singularity (the Jacobian
      * 1 / (4 |w_o . h|) with w_i . h -> 0), converges only linearly in the
      * cell size and needs many levels, while its smooth neighbours stop */
-    return adapt(f, m0, mm, p0, pm, q[0], 0.5 * tol, depth - 1) +
-           adapt(f, mm, m1, p0, pm, q[1], 0.5 * tol, depth - 1) +
-           adapt(f, m0, mm, pm, p1, q[2], 0.5 * tol, depth - 1) +
-           adapt(f, mm, m1, pm, p1, q[3], 0.5 * tol, depth - 1);
+    return adapt(fn, f, m0, mm, p0, pm, q[0], 0.5 * tol, depth - 1) +
+           adapt(fn, f, mm, m1, p0, pm, q[1], 0.5 * tol, depth - 1) +
+           adapt(fn, f, m0, mm, pm, p1, q[2], 0.5 * tol, depth - 1) +
+           adapt(fn, f, mm, m1, pm, p1, q[3], 0.5 * tol, depth - 1);
 }
 
 /* One cell by itself, in coordinates that flatten what the density is
@@ -255,7 +260,8 @@ static double cell_alone(integrand *f, int nt, int np, int i, int j, double tol)
     f->pp = j == 0 || j == np - 1 ? 4 : 1;
     f->phi0 = j == np - 1 ? 2.0 * M_PI : dp * j;
     f->dphi = j == np - 1 ? -dp : dp;
-    double v = adapt(f, 0.0, 1.0, 0.0, 1.0, gl_cell(f, 0.0, 1.0, 0.0, 1.0), tol, 8);
+    double v = adapt(pdf_at, f, 0.0, 1.0, 0.0, 1.0,
+                     gl_cell(pdf_at, f, 0.0, 1.0, 0.0, 1.0), tol, 8);
     f->mapped = 0;
     return v;
 }
@@ -287,17 +293,17 @@ static void cell_probs(integrand *f, int nt, int np, double tol, double *prob)
                 m[k] = -1.0 + 2.0 * (i + k) / nt;
                 p[k] = 2.0 * M_PI * (j + k) / np;
             }
-            double whole = gl_cell(f, m[0], m[2], p[0], p[2]);
+            double whole = gl_cell(pdf_at, f, m[0], m[2], p[0], p[2]);
             for (int c = 0; c < 4; ++c) {
                 int a = c & 1, b = c >> 1;
-                q[c] = gl_cell(f, m[a], m[a + 1], p[b], p[b + 1]);
+                q[c] = gl_cell(pdf_at, f, m[a], m[a + 1], p[b], p[b + 1]);
                 sum += q[c];
             }
             int ok = fabs(sum - whole) <= tol;
             for (int c = 0; c < 4; ++c) {
                 int a = c & 1, b = c >> 1;
                 prob[(i + a) * np + j + b] =
-                    ok ? q[c] : adapt(f, m[a], m[a + 1], p[b], p[b + 1], q[c], tol, 8);
+                    ok ? q[c] : adapt(pdf_at, f, m[a], m[a + 1], p[b], p[b + 1], q[c], tol, 8);
             }
         }
 }
@@ -656,8 +662,9 @@ typedef struct polar {
     double a[3], b1[3], b2[3]; /* pole -w_i and two axes about it */
 } polar;
 
-static double polar_at(const polar *P, double t, double p)
+static double polar_at(void *ctx, double t, double p)
 {
+    const polar *P = ctx;
     double st = sin(t), ct = cos(t), cp = cos(p), sp = sin(p), v[3];
     for (int c = 0; c < 3; ++c) v[c] = ct * P->a[c] + st * (cp * P->b1[c] + sp * P->b2[c]);
     tsb_vec3 wo = { v[0], v[1], v[2] };
@@ -667,29 +674,6 @@ static double polar_at(const polar *P, double t, double p)
         return 0.0;
     }
     return pdf * st;
-}
-
-static double polar_cell(const polar *P, double t0, double t1, double p0, double p1)
-{
-    double ht = 0.5 * (t1 - t0), hp = 0.5 * (p1 - p0), sum = 0.0;
-    for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b)
-            sum += gw[a] * gw[b] * polar_at(P, t0 + ht * (1.0 + gx[a]), p0 + hp * (1.0 + gx[b]));
-    return sum * ht * hp;
-}
-
-static double polar_adapt(const polar *P, double t0, double t1, double p0, double p1,
-                          double whole, double tol, int depth)
-{
-    double tm = 0.5 * (t0 + t1), pm = 0.5 * (p0 + p1);
-    double q[4] = { polar_cell(P, t0, tm, p0, pm), polar_cell(P, tm, t1, p0, pm),
-                    polar_cell(P, t0, tm, pm, p1), polar_cell(P, tm, t1, pm, p1) };
-    double fine = q[0] + q[1] + q[2] + q[3];
-    if (depth <= 0 || fabs(fine - whole) <= tol) return fine;
-    return polar_adapt(P, t0, tm, p0, pm, q[0], 0.5 * tol, depth - 1) +
-           polar_adapt(P, tm, t1, p0, pm, q[1], 0.5 * tol, depth - 1) +
-           polar_adapt(P, t0, tm, pm, p1, q[2], 0.5 * tol, depth - 1) +
-           polar_adapt(P, tm, t1, pm, p1, q[3], 0.5 * tol, depth - 1);
 }
 
 static double sphere_integral(integrand *f)
@@ -709,7 +693,8 @@ static double sphere_integral(integrand *f)
         for (int j = 0; j < np; ++j) {
             double t0 = M_PI * i / nt, t1 = M_PI * (i + 1) / nt;
             double p0 = 2.0 * M_PI * j / np, p1 = 2.0 * M_PI * (j + 1) / np;
-            sum += polar_adapt(&P, t0, t1, p0, p1, polar_cell(&P, t0, t1, p0, p1), 1e-9, 10);
+            sum += adapt(polar_at, &P, t0, t1, p0, p1, gl_cell(polar_at, &P, t0, t1, p0, p1),
+                         1e-9, 10);
         }
     return sum;
 }
@@ -749,7 +734,8 @@ static void pdf_integrates_to_one(void **state)
             double p0 = 2.0 * M_PI * j / 32, p1 = 2.0 * M_PI * (j + 1) / 32;
             for (int i = 0; i < 8; ++i) {
                 double m0 = i / 8.0, m1 = (i + 1) / 8.0;
-                c->upper += adapt(&f, m0, m1, p0, p1, gl_cell(&f, m0, m1, p0, p1), 1e-8, 6);
+                c->upper += adapt(pdf_at, &f, m0, m1, p0, p1,
+                                  gl_cell(pdf_at, &f, m0, m1, p0, p1), 1e-8, 6);
             }
         }
         c->fault = f.fault;

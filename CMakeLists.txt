@@ -109,13 +109,15 @@ function(tsb_objects name)
 endfunction()
 tsb_objects(tsbrdf_core ${TSB_CORE_SOURCES})
 # The batch evaluator's loops are for the vectorizer: OpenMP's simd
-# directives alone (no threads: src/core has no OpenMP runtime), libmvec's
-# vector atan2 and exp, and no errno or FP-trap side effects to keep the
-# loops scalar (values are unchanged: these flags only let sqrt be an
-# instruction and selects replace branches).
+# directives alone (no threads: src/core has no OpenMP runtime; alpha and
+# exp are inline polynomials, no libmvec), no errno or FP-trap side
+# effects to keep the loops scalar (they only let sqrt be an instruction
+# and selects replace branches), and a * b + c fused where the processor
+# has FMA (its kernel forms for AVX2 and AVX-512 do: one rounding fewer,
+# inside the fast path's error bound).
 if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(src/core/batch.c PROPERTIES
-    COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno;-fno-trapping-math"
+    COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno;-fno-trapping-math;-ffp-contract=fast"
     COMPILE_DEFINITIONS TSB_OPENMP_SIMD=1)
 endif()
 tsb_objects(tsbrdf_core_ld ${TSB_CORE_LD_SOURCES})

@@ -347,7 +347,7 @@ TSB_API tsb_status tsb_eval_terms(const tsb_model *model, const tsb_pair *pair,
  * path most pairs take a fast path (some 10 divisions and square roots and
  * no hypot) that carries a bound on its difference from the careful path
  * (tsb_eval_deg's and the bakers' arithmetic, which holds its digits to the
- * horizon); a pair whose bound exceeds 2e-14 relative, or that lies near
+ * horizon); a pair whose bound exceeds 5e-14 relative, or that lies near
  * the horizon, near w_i = -w_o or at the ends of the range, is evaluated
  * the careful way. So the value is the careful one to 1e-13 relative (the
  * tests hold it there on 10^6 random pairs and the hard cases). */

@@ -4,39 +4,36 @@
  * Pairs go through in blocks of BLOCK, structure of arrays: one loop forms
  * the geometry of every pair of the block and D q (tsb_fast_pair, fast.h,
  * the fast path tsb_eval() itself takes first), one loop per distinct
- * (n, k) the Fresnel factor, one loop the sum rho_d + s F D q and the
- * check of each pair's error bound. The loops are written for the
- * vectorizer: no calls but sqrt and exp (glibc's libmvec has the vector
- * form of exp, declared here as an OpenMP simd function; -fopenmp-simd, no
- * threads; alpha is fast.h's own polynomial), no branches but selects.
- * The kernel is compiled for AVX-512, AVX2 and the baseline, and the
- * processor picks one at run time (target_clones).
+ * (n, k) the Fresnel factor, and one loop the sum rho_d + s F D q of the
+ * three channels, the check of each pair's error bound, and the store in
+ * the caller's layout. The loops are written for the vectorizer: no calls
+ * but sqrt (an instruction; alpha and exp are fast.h's own polynomials),
+ * no branches but selects; -fopenmp-simd, no threads. The kernel is
+ * compiled for AVX-512 and AVX2, each with FMA, and the baseline, and the
+ * processor picks one at run time (kernel_pick).
  *
- * The vector exp is within 4 ulp, not within one as the scalar one; the
- * bound of fast.h allows for that. Every pair the fast path does not hold
- * for (its bound above TSB_FAST_TOL, or a place that needs the careful
- * path: a direction near the horizon or below ~1e-100 or above ~1e100 in
- * length, |w_i + w_o| < 0.1, D near the bottom of the range, q near
- * overflow) is evaluated again along the careful path. */
+ * Every pair the fast path does not hold for (its bound above
+ * TSB_FAST_TOL, or a place that needs the careful path: a direction near
+ * the horizon or below ~1e-100 or above ~1e100 in length, |w_i + w_o| <
+ * 0.1, D near the bottom of the range, q near overflow) is evaluated again
+ * along the careful path. */
 #include "core.h"
 
 #include <math.h>
 #include <string.h>
 
-/* libmvec's vector exp (glibc >= 2.22);
- * glibc's own header declares it only under -ffast-math. */
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
-    defined(TSB_OPENMP_SIMD)
-__attribute__((simd("notinbranch"))) double exp(double);
-#endif
-
 #include "fast.h"
 
+/* The kernel's forms: for x86-64 with AVX-512 or AVX2, each with FMA, and
+ * the baseline. GCC's target_clones cannot ask for AVX2 and FMA together
+ * in one clone (a comma separates clones, and its "arch=x86-64-v3" clone
+ * was not chosen on an AMD Zen 3 that has both), and without FMA the AVX2
+ * form ran ~20% slower: so the forms are written out, and kernel() picks
+ * one per call by __builtin_cpu_supports (libgcc's table, filled before
+ * main; no state of ours). */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
     !defined(TSB_NO_CLONES)
-#define TSB_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define TSB_CLONES
+#define TSB_DISPATCH 1
 #endif
 
 #if defined(_OPENMP) || defined(TSB_OPENMP_SIMD)
@@ -46,6 +43,9 @@ __attribute__((simd("notinbranch"))) double exp(double);
 #endif
 
 #define BLOCK 128
+
+/* the channel loop below is written out for three */
+typedef char tsb_batch_three_channels[TSB_CHANNELS == 3 ? 1 : -1];
 
 /* What the kernel needs of the model, flat. */
 typedef struct kconst {
@@ -57,14 +57,18 @@ typedef struct kconst {
     double s[TSB_CHANNELS], rho_d[TSB_CHANNELS];
 } kconst;
 
-/* One block's intermediate values. */
-typedef struct kblock {
+/* One block's intermediate values, aligned for the vector loads. */
+#if defined(__GNUC__)
+#define TSB_ALIGN64 __attribute__((aligned(64)))
+#else
+#define TSB_ALIGN64
+#endif
+typedef struct TSB_ALIGN64 kblock {
     double cos_d[BLOCK];
     double dq[BLOCK];          /* D q                                    */
     double err[BLOCK];         /* bound on the difference from careful  */
     double F[TSB_CHANNELS][BLOCK];
     double err_F[TSB_CHANNELS][BLOCK]; /* F's bound (tsb_fast_fresnel)   */
-    double rho[TSB_CHANNELS][BLOCK];
     /* 64-bit flags, as wide as the doubles they are selected with, so that
      * the vector code does not pack and unpack masks */
     long long ok[BLOCK];       /* 1: the fast path holds; 0: careful    */
@@ -86,9 +90,8 @@ TSB_FAST_INLINE void geometry(const kconst *kc, const tsb_vec3 *wi,
     b->zero[j] = below;
 }
 
-TSB_CLONES
-static void kernel(const kconst *kc, int nb, const tsb_vec3 *wi,
-                   const tsb_vec3 *wo, kblock *b, double *rho)
+TSB_FAST_INLINE void kernel_body(const kconst *kc, int nb, const tsb_vec3 *wi,
+                                 const tsb_vec3 *wo, kblock *b, double *rho)
 {
     TSB_SIMD
     for (int j = 0; j < nb; ++j) geometry(kc, wi, wo, b, j);
@@ -112,24 +115,66 @@ static void kernel(const kconst *kc, int nb, const tsb_vec3 *wi,
             }
         }
     }
-    for (int ch = 0; ch < TSB_CHANNELS; ++ch) {
-        const double *F = b->F[kc->src[ch]], *ef = b->err_F[kc->src[ch]];
-        const double s = kc->s[ch], rd = kc->diffuse ? kc->rho_d[ch] : 0.0;
-        TSB_SIMD
-        for (int j = 0; j < nb; ++j) {
-            double spec = s * F[j] * b->dq[j];
-            double v = rd + spec;
-            double err = spec * (b->err[j] + ef[j]);
-            long long ok = b->ok[j] & (v <= 1e300) & (err <= TSB_FAST_TOL * v);
-            b->ok[j] = ok | b->zero[j];
-            b->rho[ch][j] = b->zero[j] ? 0.0 : v;
-        }
+    /* the three channels in one loop, written where the caller wants them */
+    const double *F0 = b->F[kc->src[0]], *F1 = b->F[kc->src[1]], *F2 = b->F[kc->src[2]];
+    const double *e0 = b->err_F[kc->src[0]], *e1 = b->err_F[kc->src[1]];
+    const double *e2 = b->err_F[kc->src[2]];
+    const double s0 = kc->s[0], s1 = kc->s[1], s2 = kc->s[2];
+    const double r0 = kc->diffuse ? kc->rho_d[0] : 0.0;
+    const double r1 = kc->diffuse ? kc->rho_d[1] : 0.0;
+    const double r2 = kc->diffuse ? kc->rho_d[2] : 0.0;
+    TSB_SIMD
+    for (int j = 0; j < nb; ++j) {
+        double dq = b->dq[j], ed = b->err[j];
+        double p0 = s0 * F0[j] * dq, v0 = r0 + p0, x0 = p0 * (ed + e0[j]);
+        double p1 = s1 * F1[j] * dq, v1 = r1 + p1, x1 = p1 * (ed + e1[j]);
+        double p2 = s2 * F2[j] * dq, v2 = r2 + p2, x2 = p2 * (ed + e2[j]);
+        long long z = b->zero[j];
+        long long ok = b->ok[j] & (v0 <= 1e300) & (x0 <= TSB_FAST_TOL * v0) &
+                       (v1 <= 1e300) & (x1 <= TSB_FAST_TOL * v1) &
+                       (v2 <= 1e300) & (x2 <= TSB_FAST_TOL * v2);
+        b->ok[j] = ok | z;
+        rho[3 * j] = z ? 0.0 : v0;
+        rho[3 * j + 1] = z ? 0.0 : v1;
+        rho[3 * j + 2] = z ? 0.0 : v2;
     }
-    for (int j = 0; j < nb; ++j) { /* back to the caller's layout */
-        rho[3 * j] = b->rho[0][j];
-        rho[3 * j + 1] = b->rho[1][j];
-        rho[3 * j + 2] = b->rho[2][j];
-    }
+}
+
+#ifdef TSB_DISPATCH
+__attribute__((target("avx512f,fma"))) static void
+kernel_avx512(const kconst *kc, int nb, const tsb_vec3 *wi, const tsb_vec3 *wo,
+              kblock *b, double *rho)
+{
+    kernel_body(kc, nb, wi, wo, b, rho);
+}
+
+__attribute__((target("avx2,fma"))) static void
+kernel_avx2(const kconst *kc, int nb, const tsb_vec3 *wi, const tsb_vec3 *wo,
+            kblock *b, double *rho)
+{
+    kernel_body(kc, nb, wi, wo, b, rho);
+}
+#endif
+
+static void kernel_base(const kconst *kc, int nb, const tsb_vec3 *wi,
+                        const tsb_vec3 *wo, kblock *b, double *rho)
+{
+    kernel_body(kc, nb, wi, wo, b, rho);
+}
+
+typedef void (*kernel_fn)(const kconst *, int, const tsb_vec3 *,
+                          const tsb_vec3 *, kblock *, double *);
+
+/* The widest form this processor runs. */
+static kernel_fn kernel_pick(void)
+{
+#ifdef TSB_DISPATCH
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("fma"))
+        return kernel_avx512;
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+        return kernel_avx2;
+#endif
+    return kernel_base;
 }
 
 tsb_status tsb_eval_n(const tsb_model *model, size_t n, const tsb_vec3 *w_i,
@@ -160,6 +205,7 @@ tsb_status tsb_eval_n(const tsb_model *model, size_t n, const tsb_vec3 *w_i,
         kc.rho_d[c] = model->mat.rho_d[c];
     }
     kblock b;
+    kernel_fn kernel = kernel_pick();
     for (size_t base = 0; base < n; base += BLOCK) {
         int nb = n - base < BLOCK ? (int)(n - base) : BLOCK;
         kernel(&kc, nb, w_i + base, w_o + base, &b, rho + 3 * base);

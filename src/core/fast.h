@@ -20,13 +20,15 @@
  *   m = 2 cos(alpha) / cos(psi') = 4 s_z / |s|^2
  *   q = G / (cos psi cos th) = min(1, m lo) / (lo hi)  (masking.c)
  *   alpha = atan2(|s_xy|, s_z) inline (tsb_fast_alpha),
- *   D q = exp(-(k alpha)^2) q
+ *   D q = exp(-(k alpha)^2) q, exp inline too (tsb_fast_exp)
  * and the Fresnel factor (fresnel.c's form) with one division instead of
- * four: below. */
+ * four: below. Inline code, not calls of libm, so that the batch loops
+ * vectorize without libmvec and keep their values in registers. */
 #ifndef TSB_FAST_H
 #define TSB_FAST_H
 
 #include <math.h>
+#include <string.h>
 
 /* Inlined whatever its size, so that the batch loops see its body and
  * vectorize it. */
@@ -39,8 +41,11 @@
 /* A pair whose fast value may differ from the careful one by more than
  * this (relative, per channel) goes the careful way. tsb_eval_n()
  * promises 1e-13; the tests hold both paths to it on 10^6 random pairs and
- * the hard cases. */
-#define TSB_FAST_TOL 2e-14
+ * the hard cases, and the worst seen is 1.6e-14. At 2e-14, 0.5% of random
+ * pairs for paper-al and 1.6% for gold went the careful way (most where
+ * |w_i + w_o| is small and the last bits of the unit vectors move alpha);
+ * at 5e-14, 0.04% and 0.08%, and tsb_eval_n for gold ran 23% faster. */
+#define TSB_FAST_TOL 5e-14
 
 /* alpha = atan2(y, x) for y >= 0, x > 0, within ~1 ulp, with one division
  * and no branches: the argument goes to |z| <= tan(pi/8) by
@@ -82,13 +87,60 @@ TSB_FAST_INLINE double tsb_fast_alpha(double y, double x)
     return base_hi + (base_lo + (z - z * (s1 + s2)));
 }
 
-/* q = G / (cos psi cos th) from the two cosines and m = 2 cos(alpha) /
- * cos(psi') (masking.c's tsb_q_of, with one division and no branch). */
-TSB_FAST_INLINE double tsb_fast_q(int masking, double iz, double oz, double m)
+/* exp(-t) for 0 <= t <= 708, within 2 ulp of libm's exp (test_batch
+ * holds it to 3 ulp): t = j ln 2 - r with j an integer and |r| <= ln(2) / 2
+ * (ln 2 in a high part whose products with j below 2^11 are exact, and a
+ * low part), exp(-t) = 2^-j exp(r), and exp(r) by its Taylor
+ * polynomial of degree 13 (the rest is below 4e-18 relative). j comes
+ * from adding 1.5 2^52, which rounds -t / ln 2 to an integer in the low
+ * bits of the sum, and 2^-j is those bits moved to the exponent field: no
+ * conversion of a double to an integer, which AVX2 has no vector form of.
+ * j <= 1022, so 2^-j stays normal. libmvec's vector exp took a sixth of
+ * tsb_eval_n, and inline the values of the batch loop stay in registers. */
+TSB_FAST_INLINE double tsb_fast_exp(double t)
+{
+    const double shift = 0x1.8p52, inv_ln2 = 1.4426950408889634074;
+    const double ln2_hi = 6.93147180369123816490e-01; /* 32 bits */
+    const double ln2_lo = 1.90821492927058770002e-10;
+    double jd = -t * inv_ln2 + shift;
+    unsigned long long jbits, sbits;
+    memcpy(&jbits, &jd, sizeof jbits);
+    jd -= shift;
+    /* j ln2_hi is exact, and -t - j ln2_hi too (Sterbenz: the two are
+     * within a factor 2 for j != 0) */
+    double r = (-t - jd * ln2_hi) - jd * ln2_lo;
+    double p = 1.0 / 6227020800.0; /* 1/13! */
+    p = p * r + 1.0 / 479001600.0;
+    p = p * r + 1.0 / 39916800.0;
+    p = p * r + 1.0 / 3628800.0;
+    p = p * r + 1.0 / 362880.0;
+    p = p * r + 1.0 / 40320.0;
+    p = p * r + 1.0 / 5040.0;
+    p = p * r + 1.0 / 720.0;
+    p = p * r + 1.0 / 120.0;
+    p = p * r + 1.0 / 24.0;
+    p = p * r + 1.0 / 6.0;
+    p = p * r + 0.5;
+    p = p * r + 1.0;
+    p = p * r + 1.0;
+    sbits = (jbits + 1023ull) << 52; /* the low bits of jbits: -j */
+    double scale;
+    memcpy(&scale, &sbits, sizeof scale);
+    return p * scale;
+}
+
+/* q = G / (cos psi cos th) from the two cosines, s_z and |s|^2, with
+ * m = 2 cos(alpha) / cos(psi') = 4 s_z / |s|^2 (masking.c's tsb_q_of), and
+ * *inv_ss = 1 / |s|^2, both from one division: r = 1 / (|s|^2 lo hi),
+ *     q = (m lo < 1 ? 4 s_z lo : |s|^2) r,   1 / |s|^2 = lo hi r,
+ * where m lo < 1 is 4 s_z lo < |s|^2. No branch. */
+TSB_FAST_INLINE double tsb_fast_q(int masking, double iz, double oz, double sz,
+                                  double ss, double *inv_ss)
 {
     double lo_c = iz < oz ? iz : oz, hi_c = iz < oz ? oz : iz;
-    double ml = m * lo_c;
-    return ((masking & (ml < 1.0)) ? ml : 1.0) / (lo_c * hi_c);
+    double lh = lo_c * hi_c, r = 1.0 / (ss * lh), ml4 = 4.0 * sz * lo_c;
+    *inv_ss = lh * r;
+    return ((masking & (ml4 < ss)) ? ml4 : ss) * r;
 }
 
 /* The bound on the relative difference of D q from the careful path, for
@@ -102,12 +154,15 @@ TSB_FAST_INLINE double tsb_fast_err(double k2, double alpha, double t2, double i
     return 2e-15 + 1e-15 * inv_ls + 1e-15 * t2 + 1.6e-15 * k2 * alpha * inv_ls;
 }
 
-/* The pair's geometry and D q. k2 = (c per radian)^2. newton = 1 (for one
- * pair at a time: a branch) normalizes a vector with |l^2 - 1| < 1e-8 by
- * one Newton step from 1 for 1 / l, 1.5 - l^2 / 2, whose error
- * (3/8) (l^2 - 1)^2 is below 4e-17, instead of two square roots and a
- * division; the batch loops pass 0 (there the square roots are not what
- * limits the loop, and a per-block length check cost more than it saved).
+/* The pair's geometry and D q. k2 = (c per radian)^2. single = 1 is for
+ * one pair at a time (tsb_eval), where branches and calls are cheap and
+ * the latency of one long chain of operations is what counts: it
+ * normalizes a vector with |l^2 - 1| < 1e-8 by one Newton step from 1 for
+ * 1 / l, 1.5 - l^2 / 2, whose error (3/8) (l^2 - 1)^2 is below 4e-17,
+ * instead of two square roots and a division, and takes libm's exp (1 ulp,
+ * a table) for tsb_fast_exp's polynomial. The batch loops pass 0 (there
+ * the square roots are not what limits the loop, a per-block length check
+ * cost more than it saved, and a call would keep the loop scalar).
  * Returns 1 when the
  * fast path holds for the pair: both lengths in [1e-100, 1e100], both
  * directions above 1e-100 (in z of the unit vector), |w_i + w_o|^2 > 0.01
@@ -117,7 +172,7 @@ TSB_FAST_INLINE double tsb_fast_err(double k2, double alpha, double t2, double i
  * relative difference of D q from the careful path (tsb_fast_fresnel
  * bounds F's). Else *below = 1 when a direction is clearly below the
  * horizon (rho = 0 without more work). */
-TSB_FAST_INLINE int tsb_fast_pair(double k2, int masking, int newton, double ix,
+TSB_FAST_INLINE int tsb_fast_pair(double k2, int masking, int single, double ix,
                                   double iy, double iz, double ox, double oy,
                                   double oz, double *cos_d, double *dq,
                                   double *err, int *below)
@@ -128,7 +183,7 @@ TSB_FAST_INLINE int tsb_fast_pair(double k2, int masking, int newton, double ix,
     /* & not &&: no branches, so that the batch loop vectorizes */
     int good = (li2 > 1e-200) & (li2 < 1e200) & (lo2 > 1e-200) & (lo2 < 1e200);
     double ri, ro;
-    if (newton && fabs(li2 - 1.0) < 1e-8 && fabs(lo2 - 1.0) < 1e-8) {
+    if (single && fabs(li2 - 1.0) < 1e-8 && fabs(lo2 - 1.0) < 1e-8) {
         ri = 1.5 - 0.5 * li2;
         ro = 1.5 - 0.5 * lo2;
     } else {
@@ -143,13 +198,13 @@ TSB_FAST_INLINE int tsb_fast_pair(double k2, int masking, int newton, double ix,
     double sx = ix + ox, sy = iy + oy, sz = iz + oz;
     double sxy2 = sx * sx + sy * sy, ss = sxy2 + sz * sz;
     good = good & (ss > 0.01);
-    double ls = sqrt(ss), inv_ss = 1.0 / ss;
+    double ls = sqrt(ss), inv_ss;
     *cos_d = 0.5 * ls;
-    double q = tsb_fast_q(masking, iz, oz, 4.0 * sz * inv_ss);
+    double q = tsb_fast_q(masking, iz, oz, sz, ss, &inv_ss);
     double alpha = tsb_fast_alpha(sqrt(sxy2), sz);
     double t2 = k2 * alpha * alpha;
     good = good & (t2 < 600.0) & (q < 1e290);
-    *dq = exp(-t2) * q;
+    *dq = (single ? exp(-t2) : tsb_fast_exp(t2)) * q;
     *err = tsb_fast_err(k2, alpha, t2, ls * inv_ss); /* 1 / |s| = |s| / |s|^2 */
     return good;
 }
@@ -162,17 +217,24 @@ TSB_FAST_INLINE int tsb_fast_fresnel_ok(double n, double k)
 }
 
 /* F(psi', n - ik) of fresnel.c for cos psi' = c in [0.05, 1], with one
- * division, and in *err a bound on its relative difference from
- * fresnel.c's value at the careful path's cos psi'. fresnel.c takes a and
- * b from a^2 + b^2 = w, a^2 - b^2 = t0, a b = n k; here with P = w + |t0|
- * (no cancellation),
- *     t0 >= 0: a^2 = P / 2, b^2 = 2 n^2 k^2 / P;  t0 < 0: the other way,
+ * division and two square roots, and in *err a bound on its relative
+ * difference from fresnel.c's value at the careful path's cos psi'.
+ * fresnel.c takes a and b from a^2 + b^2 = w, a^2 - b^2 = t0, a b = n k;
+ * with P = w + |t0| (no cancellation) and B = 2 n^2 k^2,
+ *     t0 >= 0: a^2 = P / 2, b^2 = B / P;   t0 < 0: a^2 = B / P, b^2 = P / 2,
  * and F = (Rs + Rp) / 2 = Ns (Dp + Np) / (2 Ds Dp) over the common
  * denominators: Rs = Ns / Ds, Rp = Rs Np / Dp, Ds = (a + c)^2 ((a + c)^2
- * + b^2) and Ns = ((a - c)^2 + b^2) (a + c)^2, or, where a ~ c would
- * cancel, Ns = (a^2 - c^2)^2 + b^2 (a + c)^2 with a^2 - c^2 = (n - 1)
- * (n + 1) - k^2 + b^2 (as fresnel.c). n = 1, k = 0 gives 0 there; the
- * callers never call this for that channel.
+ * + b^2), Ns = ((a - c)^2 + b^2) (a + c)^2, or, where a ~ c would
+ * cancel, Ns = (a^2 - c^2)^2 + b^2 (a + c)^2 with a^2 - c^2 = n^2 - 1 -
+ * k^2 + b^2 (as fresnel.c); Np = (a c - sin^2)^2 + b^2 c^2 and Dp the same
+ * with +. Rs is homogeneous in (a, b, c) and Rp's numerator and
+ * denominator in (a, b, sin^2) at fixed c, so all of them may be taken
+ * times sqrt(P) = sg (a, b, c, sin^2 to a sg, b sg, c sg, sin^2 sg):
+ *     t0 >= 0: a sg = P / sqrt(2), (b sg)^2 = B;
+ *     t0 <  0: a sg = sqrt(B),     (b sg)^2 = P^2 / 2,
+ * and (a^2 - c^2) P = (n^2 - 1 - k^2) P + (b sg)^2: no division but the
+ * last. n = 1, k = 0 gives 0 there; the callers never call this for that
+ * channel.
  *
  * The bound: a few ulp of the arithmetic, and the few ulp by which c
  * differs from the careful path's cos psi', amplified where F is
@@ -180,28 +242,37 @@ TSB_FAST_INLINE int tsb_fast_fresnel_ok(double n, double k)
  * small) a = sqrt(t0) has the slope c / a, and F changes by ~1.6e-15 c / a
  * relatively for c's few ulp (3.5e-13 at n = 0.5, cos psi' 1e-5 from
  * critical). sqrt(P) ~ sqrt(2) min(a, b) there, and sqrt(x) <= 1 + x, so
- * 2e-15 (1 + c^2 / P) bounds it without another square root. */
+ * 2e-15 (1 + c^2 / P) bounds it; here in steps, by comparisons of c^2
+ * with P instead of a division, and 1 (the careful way) beyond 8 P. The
+ * products are of degree 6 in sg: P in [1e-30, ~1e13] (n, k <= 1e6)
+ * keeps them inside the range. */
 TSB_FAST_INLINE double tsb_fast_fresnel(double c, double n, double k, double *err)
 {
     c = c < 1.0 ? c : 1.0; /* |s| / 2 may round above 1 */
-    double s2 = (1.0 - c) * (1.0 + c);
+    double c2 = c * c, s2 = (1.0 - c) * (1.0 + c);
     double nn = (n - 1.0) * (n + 1.0) - k * k;
-    double t0 = nn + c * c, nk = n * k;
-    double w = sqrt(t0 * t0 + 4.0 * nk * nk);
-    double P = w + fabs(t0);
-    /* P = 0 only at the critical angle of a dielectric (k = 0, t0 = 0) */
-    double inv_P = P > 0.0 ? 1.0 / P : 0.0;
-    double R = 2.0 * nk * nk * inv_P;
-    double a2 = t0 >= 0.0 ? 0.5 * P : R, b2 = t0 >= 0.0 ? R : 0.5 * P;
-    double a = sqrt(a2), ap = a + c, ap2 = ap * ap;
-    double am = a - c, x = nn + b2; /* x = a^2 - c^2 */
-    double Ns = (a >= 0.5 * c && a <= 2.0 * c) ? x * x + b2 * ap2
-                                                : (am * am + b2) * ap2;
+    double t0 = nn + c2, nk = n * k, B = 2.0 * nk * nk;
+    double P = sqrt(t0 * t0 + 2.0 * B) + fabs(t0);
+    double sg = sqrt(P);
+    int pos = t0 >= 0.0;
+    double a = pos ? P * 0.70710678118654752440 : sqrt(B); /* a sg */
+    double b2 = pos ? B : 0.5 * P * P;                     /* (b sg)^2 */
+    double cs = c * sg, s2s = s2 * sg;
+    double ap = a + cs, ap2 = ap * ap, am = a - cs;
+    double x = nn * P + b2; /* (a^2 - c^2) P */
+    double Ns = (a >= 0.5 * cs && a <= 2.0 * cs) ? x * x + b2 * ap2
+                                                  : (am * am + b2) * ap2;
     double Ds = ap2 * (ap2 + b2);
-    double u = a * c - s2, v = a * c + s2, bc2 = b2 * c * c;
+    double u = a * c - s2s, v = a * c + s2s, bc2 = b2 * c2;
     double Np = u * u + bc2, Dp = v * v + bc2;
-    *err = P > 0.0 ? 2e-15 * (1.0 + c * c * inv_P) : 1.0;
-    return Ns * (Dp + Np) / (2.0 * Ds * Dp);
+    /* P below 1e-30 (at a dielectric's critical angle P = 0) would take
+     * the products times sg^6 toward underflow: the careful way */
+    int fine = P >= 1e-30;
+    *err = !fine             ? 1.0
+         : c2 <= 0.125 * P   ? 2.25e-15
+         : c2 <= P           ? 4e-15
+         : c2 <= 8.0 * P     ? 1.8e-14 : 1.0;
+    return fine ? Ns * (Dp + Np) / (2.0 * Ds * Dp) : 1.0;
 }
 
 #endif

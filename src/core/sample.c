@@ -149,9 +149,10 @@ static int rho_of_geom(const tsb_model *m, const lobes *l, const double i[3],
     if (!g->ok) return 0;
     double t2 = l->k2 * g->alpha * g->alpha;
     int masking = (m->mat.effects & TSB_EFFECT_MASKING) != 0;
-    double q = tsb_fast_q(masking, i[2], o[2], 4.0 * g->sz / g->ss);
+    double inv_ss;
+    double q = tsb_fast_q(masking, i[2], o[2], g->sz, g->ss, &inv_ss);
     if (!(t2 < 600.0) || !(q < 1e290)) return 0;
-    double err = tsb_fast_err(l->k2, g->alpha, t2, 1.0 / g->ls);
+    double err = tsb_fast_err(l->k2, g->alpha, t2, g->ls * inv_ss);
     return tsb_fast_channels(m, 0.5 * g->ls, g->D * q, err, rho);
 }
 

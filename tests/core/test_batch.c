@@ -41,8 +41,9 @@ static double rel3(const double *a, const double *b)
     return worst;
 }
 
-/* Evaluates n pairs the three ways and compares with the careful path. */
-static void compare(const tsb_model *m, size_t n, const tsb_vec3 *wi,
+/* Evaluates n pairs the three ways and compares with the careful path;
+ * returns the largest relative difference. */
+static double compare(const tsb_model *m, size_t n, const tsb_vec3 *wi,
                     const tsb_vec3 *wo)
 {
     double *rb = malloc(3 * n * sizeof *rb);
@@ -65,6 +66,7 @@ static void compare(const tsb_model *m, size_t n, const tsb_vec3 *wi,
     assert_true(worst <= 1e-13);
     assert_int_equal(st, first);
     free(rb);
+    return worst;
 }
 
 static void model_of(tsb_model *m, const char *preset, double c, unsigned effects)
@@ -104,7 +106,7 @@ static void random_pairs(void **state)
     }
     tsb_model m;
     model_of(&m, "paper-al", -1.0, TSB_EFFECTS_ALL);
-    compare(&m, big, wi, wo);
+    printf("10^6 random pairs: worst %.3g\n", compare(&m, big, wi, wo));
     /* unit vectors, which tsb_eval normalizes by a Newton step, and
      * lengths about the edge of that (|l^2 - 1| near 1e-8) */
     const double edge[4] = { 1.0, 1.0 + 0.99e-8, 1.0 - 1.01e-8, 1.0 + 5e-9 };
@@ -115,10 +117,12 @@ static void random_pairs(void **state)
         wi[j].x *= a; wi[j].y *= a; wi[j].z *= a;
         wo[j].x *= b; wo[j].y *= b; wo[j].z *= b;
     }
-    compare(&m, big, wi, wo);
+    printf("10^6 unit and edge-length pairs: worst %.3g\n", compare(&m, big, wi, wo));
     /* every preset, a sharp and a broad lobe, every effects setting */
+    double worst = 0.0;
     for (size_t k = 0; model_at(k, &m); ++k)
-        compare(&m, small, wi + k * 1000, wo);
+        worst = fmax(worst, compare(&m, small, wi + k * 1000, wo));
+    printf("every preset, lobe and effects: worst %.3g\n", worst);
     free(wi);
     free(wo);
 }
@@ -126,10 +130,12 @@ static void random_pairs(void **state)
 /* The fast path's parts against libm and the careful path: alpha within
  * 3e-16 relative of atan2 (2 ulp; fdlibm's polynomial is within 1 ulp,
  * the reduction adds one), on 10^6 random arguments over 16 decades of
- * y / x, and F within 2e-15 of fresnel.c on a grid of cos psi' for
- * metals, dielectrics and the ends of the index range, away from the
- * critical angle (where tsb_fast_fresnel's own bound says more, and the
- * fresnel_edges case holds the whole value). */
+ * y / x; exp(-t) within 3.4e-16 (3 ulp) of libm's on 10^6 random t in
+ * [0, 708], denser near 0, and at the ends; and F within its own bound of
+ * fresnel.c, a bound of at most 4e-15, on a grid of cos psi' for metals,
+ * dielectrics and the ends of the index range, away from the critical
+ * angle (where tsb_fast_fresnel's bound grows, and the fresnel_edges case
+ * holds the whole value). */
 static void fast_parts(void **state)
 {
     (void)state;
@@ -145,6 +151,17 @@ static void fast_parts(void **state)
     }
     printf("tsb_fast_alpha vs atan2: worst %.3g\n", worst);
     assert_true(worst <= 3e-16);
+    worst = 0.0;
+    const double ln2 = 0.69314718055994531, ends[] = { 0.0, 1e-300, 0.5 * ln2, ln2, 600.0, 708.0 };
+    for (int j = 0; j < 1000000 + 6; ++j) {
+        double u = tsb_rng_unit(&r);
+        double t = j < 6 ? ends[j] : 708.0 * u * u;
+        double a = exp(-t), b = tsb_fast_exp(t);
+        double e = a == b ? 0.0 : fabs(a - b) / a;
+        if (e > worst) worst = e;
+    }
+    printf("tsb_fast_exp vs exp: worst %.3g\n", worst);
+    assert_true(worst <= 3.4e-16);
     const double nk[][2] = { { 0.769, 6.078 }, { 0.156, 3.602 }, { 1.7455, 0.0 },
                              { 1.5, 0.0 }, { 1.0 + 1e-9, 0.0 }, { 1.0, 1e-6 },
                              { 1e6, 1e6 }, { 1e-6, 1e6 }, { 3.0, 0.01 } };
@@ -155,11 +172,13 @@ static void fast_parts(void **state)
             double a = tsb_fresnel(c, nk[i][0], nk[i][1]);
             double b = tsb_fast_fresnel(c, nk[i][0], nk[i][1], &err);
             double e = a == b ? 0.0 : fabs(a - b) / a;
-            assert_true(err <= 1e-14);
-            if (e > worst) worst = e;
+            assert_true(err <= 4e-15);
+            if (e > err) print_error("n %g k %g c %.17g: %.3g over its bound %.3g\n",
+                                     nk[i][0], nk[i][1], c, e, err);
+            assert_true(e <= err);
+            if (e / err > worst) worst = e / err;
         }
-    printf("tsb_fast_fresnel vs tsb_fresnel: worst %.3g\n", worst);
-    assert_true(worst <= 2e-15);
+    printf("tsb_fast_fresnel vs tsb_fresnel: worst %.3g of its bound\n", worst);
 }
 
 /* Indices where the fast Fresnel form could lose digits (n near 1 with

@@ -27,6 +27,8 @@
 #ifndef TSB_FAST_H
 #define TSB_FAST_H
 
+#include "core.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -129,6 +131,28 @@ TSB_FAST_INLINE double tsb_fast_exp(double t)
     return p * scale;
 }
 
+/* 1 / l for a vector of squared length l2 within 1e-8 of 1: one Newton
+ * step from 1, 1.5 - l2 / 2, whose error (3/8) (l2 - 1)^2 is below 4e-17:
+ * no square root and no division. */
+TSB_FAST_INLINE double tsb_fast_inv_len(double l2)
+{
+    return 1.5 - 0.5 * l2;
+}
+
+/* out = v / |v|, 1, or 0 for a zero or non-finite v, as tsb_unit_vector
+ * (core.h), which it calls unless |v|^2 is within 1e-8 of 1: the sampler's
+ * normalizer, whose vectors are unit but for their last bits. */
+TSB_FAST_INLINE int tsb_fast_unit(tsb_vec3 v, double out[3])
+{
+    double l2 = v.x * v.x + v.y * v.y + v.z * v.z;
+    if (!(fabs(l2 - 1.0) < 1e-8)) return tsb_unit_vector(v, out);
+    double r = tsb_fast_inv_len(l2);
+    out[0] = v.x * r;
+    out[1] = v.y * r;
+    out[2] = v.z * r;
+    return 1;
+}
+
 /* q = G / (cos psi cos th) from the two cosines, s_z and |s|^2, with
  * m = 2 cos(alpha) / cos(psi') = 4 s_z / |s|^2 (masking.c's tsb_q_of), and
  * *inv_ss = 1 / |s|^2, both from one division: r = 1 / (|s|^2 lo hi),
@@ -157,9 +181,8 @@ TSB_FAST_INLINE double tsb_fast_err(double k2, double alpha, double t2, double i
 /* The pair's geometry and D q. k2 = (c per radian)^2. single = 1 is for
  * one pair at a time (tsb_eval), where branches and calls are cheap and
  * the latency of one long chain of operations is what counts: it
- * normalizes a vector with |l^2 - 1| < 1e-8 by one Newton step from 1 for
- * 1 / l, 1.5 - l^2 / 2, whose error (3/8) (l^2 - 1)^2 is below 4e-17,
- * instead of two square roots and a division, and takes libm's exp (1 ulp,
+ * normalizes a vector with |l^2 - 1| < 1e-8 by tsb_fast_inv_len instead of
+ * two square roots and a division, and takes libm's exp (1 ulp,
  * a table) for tsb_fast_exp's polynomial. The batch loops pass 0 (there
  * the square roots are not what limits the loop, a per-block length check
  * cost more than it saved, and a call would keep the loop scalar).
@@ -184,8 +207,8 @@ TSB_FAST_INLINE int tsb_fast_pair(double k2, int masking, int single, double ix,
     int good = (li2 > 1e-200) & (li2 < 1e200) & (lo2 > 1e-200) & (lo2 < 1e200);
     double ri, ro;
     if (single && fabs(li2 - 1.0) < 1e-8 && fabs(lo2 - 1.0) < 1e-8) {
-        ri = 1.5 - 0.5 * li2;
-        ro = 1.5 - 0.5 * lo2;
+        ri = tsb_fast_inv_len(li2);
+        ro = tsb_fast_inv_len(lo2);
     } else {
         double li = sqrt(li2), lo = sqrt(lo2), inv = 1.0 / (li * lo);
         ri = lo * inv;

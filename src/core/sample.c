@@ -228,7 +228,7 @@ tsb_status tsb_sample_pdf_scaled(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
     *pdf = 0.0;
     if (tsb_model_check(m) != TSB_OK) return TSB_ERR_RANGE;
     double i[3], o[3];
-    if (!tsb_unit_vector(w_i, i) || !tsb_unit_vector(w_o, o)) return TSB_ERR_DIRECTION;
+    if (!tsb_fast_unit(w_i, i) || !tsb_fast_unit(w_o, o)) return TSB_ERR_DIRECTION;
     if (!(i[2] > 0.0)) return TSB_ERR_RANGE;
     lobes l;
     lobes_of(m, i[2], &l);
@@ -251,7 +251,7 @@ tsb_status tsb_sample_dir(const tsb_model *m, tsb_vec3 w_i, double u1, double u2
     rho[0] = rho[1] = rho[2] = 0.0;
     if (tsb_model_check(m) != TSB_OK) return TSB_ERR_RANGE;
     double i[3], o[3];
-    if (!tsb_unit_vector(w_i, i)) return TSB_ERR_DIRECTION;
+    if (!tsb_fast_unit(w_i, i)) return TSB_ERR_DIRECTION;
     if (!(i[2] > 0.0)) return TSB_ERR_RANGE;
     if (!unit_u(u1, &u1) || !unit_u(u2, &u2) || !unit_u(u3, &u3))
         return TSB_ERR_RANGE;
@@ -262,7 +262,7 @@ tsb_status tsb_sample_dir(const tsb_model *m, tsb_vec3 w_i, double u1, double u2
     else
         sample_cosine(u2, u3, o);
     tsb_vec3 v = { o[0], o[1], o[2] };
-    if (!tsb_unit_vector(v, o)) { /* cannot happen: |w_o| = 1 to rounding */
+    if (!tsb_fast_unit(v, o)) { /* cannot happen: |w_o| = 1 to rounding */
         o[0] = o[1] = 0.0;
         o[2] = 1.0;
     }

@@ -24,17 +24,8 @@
 
 #include "fast.h"
 
-/* The kernel's forms: for x86-64 with AVX-512 or AVX2, each with FMA, and
- * the baseline. GCC's target_clones cannot ask for AVX2 and FMA together
- * in one clone (a comma separates clones, and its "arch=x86-64-v3" clone
- * was not chosen on an AMD Zen 3 that has both), and without FMA the AVX2
- * form ran ~20% slower: so the forms are written out, and kernel() picks
- * one per call by __builtin_cpu_supports (libgcc's table, filled before
- * main; no state of ours). */
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
-    !defined(TSB_NO_CLONES)
-#define TSB_DISPATCH 1
-#endif
+/* The kernel's forms (fast.h's TSB_DISPATCH): for x86-64 with AVX-512 or
+ * AVX2, each with FMA, and the baseline; kernel_pick() chooses. */
 
 #if defined(_OPENMP) || defined(TSB_OPENMP_SIMD)
 #define TSB_SIMD _Pragma("omp simd")
@@ -169,10 +160,8 @@ typedef void (*kernel_fn)(const kconst *, int, const tsb_vec3 *,
 static kernel_fn kernel_pick(void)
 {
 #ifdef TSB_DISPATCH
-    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("fma"))
-        return kernel_avx512;
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
-        return kernel_avx2;
+    if (__builtin_cpu_supports("avx512f") && TSB_HAS_FMA()) return kernel_avx512;
+    if (__builtin_cpu_supports("avx2") && TSB_HAS_FMA()) return kernel_avx2;
 #endif
     return kernel_base;
 }

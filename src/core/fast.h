@@ -40,6 +40,21 @@
 #define TSB_FAST_INLINE static inline
 #endif
 
+/* Forms of the fast path's callers for what the processor has: GCC on
+ * x86-64 compiles them for FMA (and the batch kernel for AVX2 and
+ * AVX-512 too) beside the baseline, and picks one per call by
+ * __builtin_cpu_supports (libgcc's table, filled before main; no state of
+ * the library's). GCC's target_clones cannot ask for AVX2 and FMA together
+ * in one clone (a comma separates clones, and its "arch=x86-64-v3" clone
+ * was not chosen on an AMD Zen 3 that has both), and without FMA the AVX2
+ * kernel ran ~20% slower; so the forms are written out. TSB_NO_CLONES
+ * builds the baseline alone. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    !defined(TSB_NO_CLONES)
+#define TSB_DISPATCH 1
+#define TSB_HAS_FMA() __builtin_cpu_supports("fma")
+#endif
+
 /* A pair whose fast value may differ from the careful one by more than
  * this (relative, per channel) goes the careful way. tsb_eval_n()
  * promises 1e-13; the tests hold both paths to it on 10^6 random pairs and

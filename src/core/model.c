@@ -236,8 +236,8 @@ tsb_status tsb_eval_careful(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
     return tsb_eval_pair(model, &p, rho);
 }
 
-int tsb_fast_channels(const tsb_model *m, double cos_d, double dq, double err,
-                      double rho[TSB_CHANNELS])
+TSB_FAST_INLINE int fast_channels(const tsb_model *m, double cos_d, double dq,
+                                  double err, double rho[TSB_CHANNELS])
 {
     unsigned eff = m->mat.effects;
     double F[TSB_CHANNELS], ef[TSB_CHANNELS], v[TSB_CHANNELS];
@@ -268,8 +268,8 @@ int tsb_fast_channels(const tsb_model *m, double cos_d, double dq, double err,
 
 /* The fast path of fast.h for one pair: 1 when it holds (rho set), else
  * 0 (rho untouched). */
-static int eval_fast(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
-                     double rho[TSB_CHANNELS])
+TSB_FAST_INLINE int eval_fast(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
+                              double rho[TSB_CHANNELS])
 {
     double kr = m->mat.c / TSB_DEG, cos_d, dq, err;
     int below;
@@ -280,15 +280,45 @@ static int eval_fast(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
         rho[0] = rho[1] = rho[2] = 0.0;
         return 1;
     }
-    return tsb_fast_channels(m, cos_d, dq, err, rho);
+    return fast_channels(m, cos_d, dq, err, rho);
+}
+
+int tsb_fast_channels(const tsb_model *m, double cos_d, double dq, double err,
+                      double rho[TSB_CHANNELS])
+{
+    return fast_channels(m, cos_d, dq, err, rho);
+}
+
+/* eval_fast in two forms (fast.h's TSB_DISPATCH): with FMA, a * b + c
+ * fused (the polynomials of alpha and F are chains of them, and one pair
+ * at a time waits on each), and the baseline. */
+#ifdef TSB_DISPATCH
+__attribute__((target("fma"), optimize("fp-contract=fast"))) static int
+eval_fast_fma(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o, double rho[TSB_CHANNELS])
+{
+    return eval_fast(m, w_i, w_o, rho);
+}
+#endif
+
+static int eval_fast_base(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
+                          double rho[TSB_CHANNELS])
+{
+    return eval_fast(m, w_i, w_o, rho);
 }
 
 tsb_status tsb_eval(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
                     double rho[TSB_CHANNELS])
 {
     if (!model || !rho) return TSB_ERR_NULL;
-    if (model->path == TSB_PATH_VECTOR && eval_fast(model, w_i, w_o, rho))
-        return TSB_OK;
+    if (model->path == TSB_PATH_VECTOR) {
+#ifdef TSB_DISPATCH
+        int held = TSB_HAS_FMA() ? eval_fast_fma(model, w_i, w_o, rho)
+                                 : eval_fast_base(model, w_i, w_o, rho);
+#else
+        int held = eval_fast_base(model, w_i, w_o, rho);
+#endif
+        if (held) return TSB_OK;
+    }
     return tsb_eval_careful(model, w_i, w_o, rho);
 }
 

@@ -81,12 +81,6 @@ int tsb_model_combine(const tsb_model *m, const double F[TSB_CHANNELS],
 tsb_status tsb_eval_careful(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
                             double rho[TSB_CHANNELS]);
 
-/* The channels of the fast path (fast.h): rho = rho_d + s F D q from
- * cos psi', D q and the bound err on D q. 1 when every channel's bound
- * stays within TSB_FAST_TOL (rho set), else 0: the careful way. */
-int tsb_fast_channels(const tsb_model *m, double cos_d, double dq, double err,
-                      double rho[TSB_CHANNELS]);
-
 /* sample.c: tsb_pdf() times scale, the same code (scale 1 is tsb_pdf);
  * the tests' hook for a deliberately wrong density. */
 tsb_status tsb_sample_pdf_scaled(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,

@@ -313,4 +313,38 @@ TSB_FAST_INLINE double tsb_fast_fresnel(double c, double n, double k, double *er
     return fine ? Ns * (Dp + Np) / (2.0 * Ds * Dp) : 1.0;
 }
 
+/* The channels of the fast path: rho = rho_d + s F D q from cos psi', D q
+ * and the bound err on D q, each distinct (n, k) once. 1 when every
+ * channel's bound stays within TSB_FAST_TOL (rho set), else 0: the careful
+ * way. For one pair at a time (tsb_eval, tsb_sample_dir). */
+TSB_FAST_INLINE int tsb_fast_channels(const tsb_model *m, double cos_d, double dq,
+                                      double err, double rho[TSB_CHANNELS])
+{
+    unsigned eff = m->mat.effects;
+    double F[TSB_CHANNELS], ef[TSB_CHANNELS], v[TSB_CHANNELS];
+    for (int c = 0; c < TSB_CHANNELS; ++c) {
+        int src = m->fresnel_src[c];
+        double n = m->mat.n[c], k = m->mat.k[c];
+        if (src >= 0 && src < c) {
+            F[c] = F[src];
+            ef[c] = ef[src];
+        } else if (!(eff & TSB_EFFECT_FRESNEL) || (n == 1.0 && k == 0.0)) {
+            F[c] = (eff & TSB_EFFECT_FRESNEL) ? 0.0 : 1.0;
+            ef[c] = 0.0;
+        } else if (tsb_fast_fresnel_ok(n, k)) {
+            F[c] = tsb_fast_fresnel(cos_d, n, k, &ef[c]);
+        } else {
+            return 0; /* n or k below 1e-50: the careful way */
+        }
+        double spec = m->mat.s[c] * F[c] * dq;
+        v[c] = ((eff & TSB_EFFECT_DIFFUSE) ? m->mat.rho_d[c] : 0.0) + spec;
+        if (!(v[c] <= 1e300) || !(spec * (err + ef[c]) <= TSB_FAST_TOL * v[c]))
+            return 0;
+    }
+    rho[0] = v[0];
+    rho[1] = v[1];
+    rho[2] = v[2];
+    return 1;
+}
+
 #endif

@@ -236,36 +236,6 @@ tsb_status tsb_eval_careful(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
     return tsb_eval_pair(model, &p, rho);
 }
 
-TSB_FAST_INLINE int fast_channels(const tsb_model *m, double cos_d, double dq,
-                                  double err, double rho[TSB_CHANNELS])
-{
-    unsigned eff = m->mat.effects;
-    double F[TSB_CHANNELS], ef[TSB_CHANNELS], v[TSB_CHANNELS];
-    for (int c = 0; c < TSB_CHANNELS; ++c) {
-        int src = m->fresnel_src[c];
-        double n = m->mat.n[c], k = m->mat.k[c];
-        if (src >= 0 && src < c) {
-            F[c] = F[src];
-            ef[c] = ef[src];
-        } else if (!(eff & TSB_EFFECT_FRESNEL) || (n == 1.0 && k == 0.0)) {
-            F[c] = (eff & TSB_EFFECT_FRESNEL) ? 0.0 : 1.0;
-            ef[c] = 0.0;
-        } else if (tsb_fast_fresnel_ok(n, k)) {
-            F[c] = tsb_fast_fresnel(cos_d, n, k, &ef[c]);
-        } else {
-            return 0; /* n or k below 1e-50: the careful way */
-        }
-        double spec = m->mat.s[c] * F[c] * dq;
-        v[c] = ((eff & TSB_EFFECT_DIFFUSE) ? m->mat.rho_d[c] : 0.0) + spec;
-        if (!(v[c] <= 1e300) || !(spec * (err + ef[c]) <= TSB_FAST_TOL * v[c]))
-            return 0;
-    }
-    rho[0] = v[0];
-    rho[1] = v[1];
-    rho[2] = v[2];
-    return 1;
-}
-
 /* The fast path of fast.h for one pair: 1 when it holds (rho set), else
  * 0 (rho untouched). */
 TSB_FAST_INLINE int eval_fast(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
@@ -280,13 +250,7 @@ TSB_FAST_INLINE int eval_fast(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
         rho[0] = rho[1] = rho[2] = 0.0;
         return 1;
     }
-    return fast_channels(m, cos_d, dq, err, rho);
-}
-
-int tsb_fast_channels(const tsb_model *m, double cos_d, double dq, double err,
-                      double rho[TSB_CHANNELS])
-{
-    return fast_channels(m, cos_d, dq, err, rho);
+    return tsb_fast_channels(m, cos_d, dq, err, rho);
 }
 
 /* eval_fast in two forms (fast.h's TSB_DISPATCH): with FMA, a * b + c

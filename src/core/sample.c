@@ -47,7 +47,7 @@ typedef struct lobes {
     double KT;       /* K / T                                           */
 } lobes;
 
-static void lobes_of(const tsb_model *m, double cos_i, lobes *l)
+TSB_FAST_INLINE void lobes_of(const tsb_model *m, double cos_i, lobes *l)
 {
     int spec = 0, diff = 0;
     double ms = 0.0, md = 0.0, mn = 0.0, mk = 0.0;
@@ -100,7 +100,7 @@ typedef struct pair_geom {
  * except for the test hook). Floored at DBL_MIN where the facet lobe can
  * reach w_o, so that pdf > 0 wherever a sample can land. g (if not NULL)
  * receives the facet geometry. */
-static double mixture_pdf(const lobes *l, const double i[3],
+TSB_FAST_INLINE double mixture_pdf(const lobes *l, const double i[3],
                           const double o[3], pair_geom *g)
 {
     double pd = 0.0, ps = 0.0;
@@ -142,7 +142,7 @@ static double mixture_pdf(const lobes *l, const double i[3],
 /* rho at the sampled pair from the density's geometry, along fast.h's
  * path (tsb_eval()'s first path, on the same quantities): 1 when its bound
  * holds, else 0 (the caller asks tsb_eval()). */
-static int rho_of_geom(const tsb_model *m, const lobes *l, const double i[3],
+TSB_FAST_INLINE int rho_of_geom(const tsb_model *m, const lobes *l, const double i[3],
                        const double o[3], const pair_geom *g,
                        double rho[TSB_CHANNELS])
 {
@@ -160,7 +160,7 @@ static int rho_of_geom(const tsb_model *m, const lobes *l, const double i[3],
  * (the first term left out is below 2e-17 there): the range needs none of
  * libm's argument reduction, and the two sincos calls were 15% of a
  * sample. */
-static void sincos_half(double a, double *s, double *c)
+TSB_FAST_INLINE void sincos_half(double a, double *s, double *c)
 {
     double x = a * a;
     *c = 1.0 + x * (-1.0 / 2 + x * (1.0 / 24 + x * (-1.0 / 720 + x * (1.0 / 40320 +
@@ -176,7 +176,7 @@ static void sincos_half(double a, double *s, double *c)
 /* sin and cos of phi = 2 pi u, u in [0, 1): of b = pi u - pi/2 in
  * [-pi/2, pi/2), then sin(pi u) = cos b, cos(pi u) = -sin b and the double
  * angle. */
-static void sincos_turn(double u, double *s, double *c)
+TSB_FAST_INLINE void sincos_turn(double u, double *s, double *c)
 {
     double sb, cb;
     sincos_half(TSB_PI * u - 0.5 * TSB_PI, &sb, &cb);
@@ -186,7 +186,7 @@ static void sincos_turn(double u, double *s, double *c)
 }
 
 /* The facet lobe: h from (u2, u3), w_o its reflection of w_i. */
-static void sample_facet(const lobes *l, const double i[3], double u2,
+TSB_FAST_INLINE void sample_facet(const lobes *l, const double i[3], double u2,
                          double u3, double o[3])
 {
     double alpha;
@@ -204,7 +204,7 @@ static void sample_facet(const lobes *l, const double i[3], double u2,
 }
 
 /* The cosine lobe. u2 < 1, so cos th > 0. */
-static void sample_cosine(double u2, double u3, double o[3])
+TSB_FAST_INLINE void sample_cosine(double u2, double u3, double o[3])
 {
     double r = sqrt(u2), sp, cp;
     sincos_turn(u3, &sp, &cp);
@@ -214,15 +214,20 @@ static void sample_cosine(double u2, double u3, double o[3])
 }
 
 /* u in [0, 1] (1 is taken as the largest double below 1), else 0. */
-static int unit_u(double u, double *out)
+TSB_FAST_INLINE int unit_u(double u, double *out)
 {
     if (!(u >= 0.0 && u <= 1.0)) return 0;
     *out = u < 1.0 ? u : 1.0 - 0x1p-53;
     return 1;
 }
 
-tsb_status tsb_sample_pdf_scaled(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
-                                 double scale, double *pdf)
+/* tsb_sample_pdf_scaled and tsb_sample_dir are written once each (the
+ * _body functions) and compiled in two forms (fast.h's TSB_DISPATCH): with
+ * FMA, a * b + c fused, and the baseline; one pair at a time waits on the
+ * chains of the series and polynomials. Both entry points pick the same
+ * form, so that a sample's pdf is tsb_pdf's. */
+TSB_FAST_INLINE tsb_status pdf_body(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
+                                    double scale, double *pdf)
 {
     if (!m || !pdf) return TSB_ERR_NULL;
     *pdf = 0.0;
@@ -236,14 +241,9 @@ tsb_status tsb_sample_pdf_scaled(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
     return TSB_OK;
 }
 
-tsb_status tsb_pdf(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o, double *pdf)
-{
-    return tsb_sample_pdf_scaled(m, w_i, w_o, 1.0, pdf);
-}
-
-tsb_status tsb_sample_dir(const tsb_model *m, tsb_vec3 w_i, double u1, double u2,
-                      double u3, tsb_vec3 *w_o, double *pdf,
-                      double rho[TSB_CHANNELS])
+TSB_FAST_INLINE tsb_status sample_body(const tsb_model *m, tsb_vec3 w_i, double u1,
+                                       double u2, double u3, tsb_vec3 *w_o,
+                                       double *pdf, double rho[TSB_CHANNELS])
 {
     if (!m || !w_o || !pdf || !rho) return TSB_ERR_NULL;
     w_o->x = w_o->y = w_o->z = 0.0;
@@ -280,4 +280,45 @@ tsb_status tsb_sample_dir(const tsb_model *m, tsb_vec3 w_i, double u1, double u2
      * path at once. */
     return l.p_spec > 0.0 ? tsb_eval_careful(m, w_i, *w_o, rho)
                           : tsb_eval(m, w_i, *w_o, rho);
+}
+
+#ifdef TSB_DISPATCH
+#define TSB_FMA_FORM __attribute__((target("fma"), optimize("fp-contract=fast")))
+TSB_FMA_FORM static tsb_status pdf_fma(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
+                                       double scale, double *pdf)
+{
+    return pdf_body(m, w_i, w_o, scale, pdf);
+}
+
+TSB_FMA_FORM static tsb_status sample_fma(const tsb_model *m, tsb_vec3 w_i,
+                                          double u1, double u2, double u3,
+                                          tsb_vec3 *w_o, double *pdf,
+                                          double rho[TSB_CHANNELS])
+{
+    return sample_body(m, w_i, u1, u2, u3, w_o, pdf, rho);
+}
+#endif
+
+tsb_status tsb_sample_pdf_scaled(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
+                                 double scale, double *pdf)
+{
+#ifdef TSB_DISPATCH
+    if (TSB_HAS_FMA()) return pdf_fma(m, w_i, w_o, scale, pdf);
+#endif
+    return pdf_body(m, w_i, w_o, scale, pdf);
+}
+
+tsb_status tsb_pdf(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o, double *pdf)
+{
+    return tsb_sample_pdf_scaled(m, w_i, w_o, 1.0, pdf);
+}
+
+tsb_status tsb_sample_dir(const tsb_model *m, tsb_vec3 w_i, double u1, double u2,
+                          double u3, tsb_vec3 *w_o, double *pdf,
+                          double rho[TSB_CHANNELS])
+{
+#ifdef TSB_DISPATCH
+    if (TSB_HAS_FMA()) return sample_fma(m, w_i, u1, u2, u3, w_o, pdf, rho);
+#endif
+    return sample_body(m, w_i, u1, u2, u3, w_o, pdf, rho);
 }

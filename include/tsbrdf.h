@@ -344,7 +344,7 @@ TSB_API tsb_status tsb_eval_terms(const tsb_model *model, const tsb_pair *pair,
                           tsb_terms *terms);
 
 /* rho (1/sr) for two directions (normalized internally). Along the vector
- * path most pairs take a fast path (some 10 divisions and square roots and
+ * path most pairs take a fast path (some 7 divisions and square roots and
  * no hypot) that carries a bound on its difference from the careful path
  * (tsb_eval_deg's and the bakers' arithmetic, which holds its digits to the
  * horizon); a pair whose bound exceeds 5e-14 relative, or that lies near

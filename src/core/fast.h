@@ -8,8 +8,9 @@
  * its digits to the horizon, at w_i ~ -w_o and at the ends of the range;
  * it costs some 25 divisions and square roots a pair and 10 calls of
  * hypot. Away from those places the same quantities come from fewer
- * operations (8 divisions and square roots, 6 for unit vectors, plus 4
- * for each distinct (n, k)) at a few ulp each. So the fast path computes the pair's value
+ * operations (7 divisions and square roots, 4 for unit vectors in
+ * tsb_eval, plus 3 for each distinct (n, k)) at a few ulp each. So the
+ * fast path computes the pair's value
  * together with a bound on its relative difference from the careful path,
  * and a pair whose bound exceeds TSB_FAST_TOL, or that needs the careful
  * path's care, goes the careful way (the callers do that).
@@ -18,11 +19,12 @@
  *   1 / l_i = l_o / (l_i l_o), 1 / l_o = l_i / (l_i l_o)   (one division)
  *   |s|^2 + |o - i|^2 = 4, so cos psi' = |s| / 2
  *   m = 2 cos(alpha) / cos(psi') = 4 s_z / |s|^2
- *   q = G / (cos psi cos th) = min(1, m lo) / (lo hi)  (masking.c)
+ *   q = G / (cos psi cos th) = min(1, m lo) / (lo hi)  (masking.c; q and
+ *       1 / |s|^2 from one division, tsb_fast_q)
  *   alpha = atan2(|s_xy|, s_z) inline (tsb_fast_alpha),
  *   D q = exp(-(k alpha)^2) q, exp inline too (tsb_fast_exp)
  * and the Fresnel factor (fresnel.c's form) with one division instead of
- * four: below. Inline code, not calls of libm, so that the batch loops
+ * four and two square roots: below. Inline code, not calls of libm, so that the batch loops
  * vectorize without libmvec and keep their values in registers. */
 #ifndef TSB_FAST_H
 #define TSB_FAST_H

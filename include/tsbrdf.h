@@ -426,6 +426,26 @@ TSB_API tsb_status tsb_sample_dir(const tsb_model *model, tsb_vec3 w_i, double u
 TSB_API tsb_status tsb_pdf(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
                            double *pdf);
 
+/* tsb_sample_dir() for n samples at once, for wavefront renderers: sample
+ * j takes w_i[j] and u1, u2, u3 = u[3 j], u[3 j + 1], u[3 j + 2], and gives
+ * w_o[j], pdf[j] and rho[3 j + c]. The samples are drawn several at a time
+ * with the widest vector instructions the processor has (chosen at run
+ * time), by tsb_sample_dir()'s formulas: w_o is tsb_sample_dir()'s for the
+ * same u but for its last bits (inline forms of log1p and exp and fused
+ * multiply-adds round their own way; the difference grows where the
+ * inverse CDF is steep, as u2 -> 1, and stays below 1e-11), and pdf[j] and
+ * rho are tsb_pdf()'s and tsb_eval()'s at (w_i[j], w_o[j]) to 1e-13
+ * relative. A sample those forms do not hold for (near w_o = -w_i, a w_i
+ * of extreme length, a material without the facet lobe or with c = 0, an
+ * error) is drawn by tsb_sample_dir() itself. Every sample is drawn
+ * whatever the others give; the status is the first non-OK status in
+ * sample order that tsb_sample_dir() returns for a sample (that sample
+ * holds what it gives: zeros for an error), else TSB_OK. n = 0 is TSB_OK;
+ * the arrays may then be NULL. */
+TSB_API tsb_status tsb_sample_dir_n(const tsb_model *model, size_t n,
+                                    const tsb_vec3 *w_i, const double *u,
+                                    tsb_vec3 *w_o, double *pdf, double *rho);
+
 /* ------------------------------------------------------------------ */
 /* Batch evaluation.                                                    */
 /* ------------------------------------------------------------------ */

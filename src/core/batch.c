@@ -1,5 +1,5 @@
-/* batch.c - tsb_eval_n: eq. (12) along the vector path for many pairs,
- * several at a time.
+/* batch.c - tsb_eval_n and tsb_sample_dir_n: eq. (12) along the vector
+ * path, and its sampling, for many pairs, several at a time.
  *
  * Pairs go through in blocks of BLOCK, structure of arrays: one loop forms
  * the geometry of every pair of the block and D q (tsb_fast_pair, fast.h,
@@ -16,13 +16,19 @@
  * TSB_FAST_TOL, or a place that needs the careful path: a direction near
  * the horizon or below ~1e-100 or above ~1e100 in length, |w_i + w_o| <
  * 0.1, D near the bottom of the range, q near overflow) is evaluated again
- * along the careful path. */
+ * along the careful path.
+ *
+ * tsb_sample_dir_n draws a block of samples in two loops (w_i and its lobe
+ * weight; then u to w_o, its density and the pair's geometry), and shares
+ * the channel loops with tsb_eval_n; a sample they do not hold for is
+ * drawn again by tsb_sample_dir(). */
 #include "core.h"
 
 #include <math.h>
 #include <string.h>
 
 #include "fast.h"
+#include "sample.h"
 
 /* The kernel's forms (fast.h's TSB_DISPATCH): for x86-64 with AVX-512 or
  * AVX2, each with FMA, and the baseline; kernel_pick() chooses. */
@@ -64,6 +70,8 @@ typedef struct TSB_ALIGN64 kblock {
      * the vector code does not pack and unpack masks */
     long long ok[BLOCK];       /* 1: the fast path holds; 0: careful    */
     long long zero[BLOCK];     /* 1: below the horizon, rho = 0         */
+    double i[3][BLOCK];        /* the sampler's unit w_i                */
+    double p_spec[BLOCK];      /* and its lobe weight                   */
 } kblock;
 
 /* Pair j of the block: its geometry and D q into b. */
@@ -81,11 +89,12 @@ TSB_FAST_INLINE void geometry(const kconst *kc, const tsb_vec3 *wi,
     b->zero[j] = below;
 }
 
-TSB_FAST_INLINE void kernel_body(const kconst *kc, int nb, const tsb_vec3 *wi,
-                                 const tsb_vec3 *wo, kblock *b, double *rho)
+/* The channels of the block's pairs from their geometry in b: F for each
+ * distinct (n, k), then rho_d + s F D q of the three channels into rho (the
+ * caller's layout), and b->ok[j] 1 where the fast path held (or the pair is
+ * below the horizon: rho 0). */
+TSB_FAST_INLINE void channels(const kconst *kc, int nb, kblock *b, double *rho)
 {
-    TSB_SIMD
-    for (int j = 0; j < nb; ++j) geometry(kc, wi, wo, b, j);
     for (int ch = 0; ch < TSB_CHANNELS; ++ch) {
         if (kc->src[ch] != ch) continue;
         double *F = b->F[ch], *ef = b->err_F[ch];
@@ -131,6 +140,120 @@ TSB_FAST_INLINE void kernel_body(const kconst *kc, int nb, const tsb_vec3 *wi,
     }
 }
 
+TSB_FAST_INLINE void kernel_body(const kconst *kc, int nb, const tsb_vec3 *wi,
+                                 const tsb_vec3 *wo, kblock *b, double *rho)
+{
+    TSB_SIMD
+    for (int j = 0; j < nb; ++j) geometry(kc, wi, wo, b, j);
+    channels(kc, nb, b, rho);
+}
+
+/* The first loop of a block of samples: w_i normalized, its checks, and
+ * the lobe weight, into the block's arrays (the weight's clamp, seen by
+ * the drawing loop, kept GCC 12 from vectorizing it). */
+TSB_FAST_INLINE void incoming(const lobe_model *lm, int both, int fres,
+                              const tsb_vec3 *wi, kblock *b, int j)
+{
+    double ix = wi[j].x, iy = wi[j].y, iz = wi[j].z;
+    double li2 = ix * ix + iy * iy + iz * iz;
+    /* unit to 1e-8 (tsb_fast_unit's Newton step); other lengths the
+     * one-pair way, whose division by the length the pdf's last bits
+     * follow */
+    long long fine = fabs(li2 - 1.0) < 1e-8;
+    double ri = tsb_fast_inv_len(li2);
+    iz *= ri;
+    b->i[0][j] = ix * ri;
+    b->i[1][j] = iy * ri;
+    b->i[2][j] = iz;
+    b->ok[j] = fine & (iz > 0.0);
+    b->p_spec[j] = lobe_weight_as(lm, iz, both, fres);
+}
+
+/* The second loop: sample j of the block, w_o and its pdf as
+ * tsb_sample_dir() draws them (sample.h's formulas, their vector form),
+ * and the pair's geometry and D q into b for channels(). b->ok[j] = 0
+ * sends the sample the one-pair way: a w_i not of unit length to 1e-8,
+ * a u outside [0, 1] or w_i at or below the horizon (an error status),
+ * |w_i + w_o|^2 <= 0.01 (where the density hangs on the last bits of s) or
+ * a D below exp(-708), and where fast.h's path does not hold. */
+TSB_FAST_INLINE void draw(int masking, const lobe_model *lm, const double *u,
+                          tsb_vec3 *wo, double *pdf, kblock *b, int j)
+{
+    double ix = b->i[0][j], iy = b->i[1][j], iz = b->i[2][j];
+    long long fine = b->ok[j];
+    double p_spec = b->p_spec[j];
+    double u1, u2, u3;
+    fine &= unit_u(u[3 * j], &u1) & unit_u(u[3 * j + 1], &u2) & unit_u(u[3 * j + 2], &u3);
+    double sa, ca, sp, cp, fx, fy, fz, cx, cy, cz;
+    sincos_half(facet_alpha(lm->k2, lm->T, u2, 0), &sa, &ca);
+    sincos_turn(u3, &sp, &cp);
+    facet_dir(ix, iy, iz, sa, ca, sp, cp, &fx, &fy, &fz);
+    cosine_dir(u2, sp, cp, &cx, &cy, &cz);
+    /* selects on the comparison itself, not on an int of it: GCC 12 would
+     * not vectorize the int's select with the clamp of p_spec */
+    double ox = u1 < p_spec ? fx : cx, oy = u1 < p_spec ? fy : cy;
+    double oz = u1 < p_spec ? fz : cz;
+    double lo2 = ox * ox + oy * oy + oz * oz;
+    fine &= fabs(lo2 - 1.0) < 1e-8; /* tsb_fast_unit's Newton step */
+    double ro = tsb_fast_inv_len(lo2);
+    ox *= ro;
+    oy *= ro;
+    oz *= ro;
+    wo[j].x = ox;
+    wo[j].y = oy;
+    wo[j].z = oz;
+    ro = tsb_fast_inv_len(ox * ox + oy * oy + oz * oz); /* as tsb_pdf() takes w_o */
+    ox *= ro;
+    oy *= ro;
+    oz *= ro;
+    /* the density (sample.c's mixture_pdf) */
+    double pd = oz > 0.0 ? oz / TSB_PI : 0.0; /* times 1 - p_spec = 0 if p_spec = 1 */
+    double sx = ix + ox, sy = iy + oy, sz = iz + oz;
+    double sxy = sx * sx + sy * sy, ss = sxy + sz * sz;
+    long long spec = p_spec > 0.0;
+    double ls = sqrt(ss), alpha, D;
+    double ps = facet_density(lm->k2, lm->KT, sqrt(sxy), ls, fabs(sz), 0, &alpha, &D);
+    double t2 = lm->k2 * alpha * alpha;
+    /* near w_o = -w_i the density hangs on the last bits of s: the
+     * one-pair way, so that pdf stays tsb_pdf's there */
+    fine &= spec & (ss > 0.01) & (t2 <= 708.0);
+    pdf[j] = p_spec * (spec ? ps : 0.0) + (1.0 - p_spec) * pd;
+    /* rho's geometry (sample.c's rho_of_geom) */
+    long long below = !(oz >= 0.0);
+    long long geo = (iz > 1e-100) & (oz > 1e-100) & (ss > 0.01);
+    double inv_ss, q = tsb_fast_q(masking, iz, oz, sz, ss, &inv_ss);
+    geo &= (t2 < 600.0) & (q < 1e290);
+    b->err[j] = tsb_fast_err(lm->k2, alpha, t2, ls * inv_ss);
+    b->cos_d[j] = geo ? 0.5 * ls : 1.0;
+    b->dq[j] = geo ? D * q : 0.0;
+    b->ok[j] = fine & geo;
+    b->zero[j] = fine & below;
+}
+
+TSB_FAST_INLINE void sampler_body(const kconst *kc, const lobe_model *lm, int nb,
+                                  const tsb_vec3 *wi, const double *u,
+                                  tsb_vec3 *wo, double *pdf, kblock *b,
+                                  double *rho)
+{
+    /* copies, so that the loop's stores cannot be taken to change them */
+    const lobe_model l = *lm;
+    const int masking = kc->masking;
+    /* one loop for each way the lobe weights go */
+    if (l.spec && l.diff && l.fresnel) {
+        TSB_SIMD
+        for (int j = 0; j < nb; ++j) incoming(&l, 1, 1, wi, b, j);
+    } else if (l.spec && l.diff) {
+        TSB_SIMD
+        for (int j = 0; j < nb; ++j) incoming(&l, 1, 0, wi, b, j);
+    } else {
+        TSB_SIMD
+        for (int j = 0; j < nb; ++j) incoming(&l, 0, 0, wi, b, j);
+    }
+    TSB_SIMD
+    for (int j = 0; j < nb; ++j) draw(masking, &l, u, wo, pdf, b, j);
+    channels(kc, nb, b, rho);
+}
+
 #ifdef TSB_DISPATCH
 __attribute__((target("avx512f,fma"))) static void
 kernel_avx512(const kconst *kc, int nb, const tsb_vec3 *wi, const tsb_vec3 *wo,
@@ -153,17 +276,79 @@ static void kernel_base(const kconst *kc, int nb, const tsb_vec3 *wi,
     kernel_body(kc, nb, wi, wo, b, rho);
 }
 
+#ifdef TSB_DISPATCH
+__attribute__((target("avx512f,fma"))) static void
+sampler_avx512(const kconst *kc, const lobe_model *lm, int nb, const tsb_vec3 *wi,
+               const double *u, tsb_vec3 *wo, double *pdf, kblock *b, double *rho)
+{
+    sampler_body(kc, lm, nb, wi, u, wo, pdf, b, rho);
+}
+
+__attribute__((target("avx2,fma"))) static void
+sampler_avx2(const kconst *kc, const lobe_model *lm, int nb, const tsb_vec3 *wi,
+             const double *u, tsb_vec3 *wo, double *pdf, kblock *b, double *rho)
+{
+    sampler_body(kc, lm, nb, wi, u, wo, pdf, b, rho);
+}
+#endif
+
+static void sampler_base(const kconst *kc, const lobe_model *lm, int nb,
+                         const tsb_vec3 *wi, const double *u, tsb_vec3 *wo,
+                         double *pdf, kblock *b, double *rho)
+{
+    sampler_body(kc, lm, nb, wi, u, wo, pdf, b, rho);
+}
+
 typedef void (*kernel_fn)(const kconst *, int, const tsb_vec3 *,
                           const tsb_vec3 *, kblock *, double *);
 
-/* The widest form this processor runs. */
+typedef void (*sampler_fn)(const kconst *, const lobe_model *, int,
+                           const tsb_vec3 *, const double *, tsb_vec3 *,
+                           double *, kblock *, double *);
+
+/* The widest form this processor runs: 2 AVX-512, 1 AVX2, 0 the baseline. */
+static int form_pick(void)
+{
+#ifdef TSB_DISPATCH
+    if (__builtin_cpu_supports("avx512f") && TSB_HAS_FMA()) return 2;
+    if (__builtin_cpu_supports("avx2") && TSB_HAS_FMA()) return 1;
+#endif
+    return 0;
+}
+
 static kernel_fn kernel_pick(void)
 {
 #ifdef TSB_DISPATCH
-    if (__builtin_cpu_supports("avx512f") && TSB_HAS_FMA()) return kernel_avx512;
-    if (__builtin_cpu_supports("avx2") && TSB_HAS_FMA()) return kernel_avx2;
+    int f = form_pick();
+    if (f) return f == 2 ? kernel_avx512 : kernel_avx2;
 #endif
     return kernel_base;
+}
+
+static sampler_fn sampler_pick(void)
+{
+#ifdef TSB_DISPATCH
+    int f = form_pick();
+    if (f) return f == 2 ? sampler_avx512 : sampler_avx2;
+#endif
+    return sampler_base;
+}
+
+static void kconst_of(const tsb_model *model, kconst *kc)
+{
+    double kr = model->mat.c / TSB_DEG;
+    kc->k2 = kr * kr;
+    kc->masking = (model->mat.effects & TSB_EFFECT_MASKING) != 0;
+    kc->diffuse = (model->mat.effects & TSB_EFFECT_DIFFUSE) != 0;
+    kc->fresnel = (model->mat.effects & TSB_EFFECT_FRESNEL) != 0;
+    for (int c = 0; c < TSB_CHANNELS; ++c) {
+        kc->src[c] = model->fresnel_src[c];
+        kc->fast_f[c] = tsb_fast_fresnel_ok(model->mat.n[c], model->mat.k[c]);
+        kc->n[c] = model->mat.n[c];
+        kc->k[c] = model->mat.k[c];
+        kc->s[c] = model->mat.s[c];
+        kc->rho_d[c] = model->mat.rho_d[c];
+    }
 }
 
 tsb_status tsb_eval_n(const tsb_model *model, size_t n, const tsb_vec3 *w_i,
@@ -180,19 +365,7 @@ tsb_status tsb_eval_n(const tsb_model *model, size_t n, const tsb_vec3 *w_i,
         return first;
     }
     kconst kc;
-    double kr = model->mat.c / TSB_DEG;
-    kc.k2 = kr * kr;
-    kc.masking = (model->mat.effects & TSB_EFFECT_MASKING) != 0;
-    kc.diffuse = (model->mat.effects & TSB_EFFECT_DIFFUSE) != 0;
-    kc.fresnel = (model->mat.effects & TSB_EFFECT_FRESNEL) != 0;
-    for (int c = 0; c < TSB_CHANNELS; ++c) {
-        kc.src[c] = model->fresnel_src[c];
-        kc.fast_f[c] = tsb_fast_fresnel_ok(model->mat.n[c], model->mat.k[c]);
-        kc.n[c] = model->mat.n[c];
-        kc.k[c] = model->mat.k[c];
-        kc.s[c] = model->mat.s[c];
-        kc.rho_d[c] = model->mat.rho_d[c];
-    }
+    kconst_of(model, &kc);
     kblock b;
     kernel_fn kernel = kernel_pick();
     for (size_t base = 0; base < n; base += BLOCK) {
@@ -202,6 +375,41 @@ tsb_status tsb_eval_n(const tsb_model *model, size_t n, const tsb_vec3 *w_i,
             if (b.ok[j]) continue;
             size_t p = base + (size_t)j;
             tsb_status st = tsb_eval_careful(model, w_i[p], w_o[p], rho + 3 * p);
+            if (st != TSB_OK && first == TSB_OK) first = st;
+        }
+    }
+    return first;
+}
+
+tsb_status tsb_sample_dir_n(const tsb_model *model, size_t n, const tsb_vec3 *w_i,
+                            const double *u, tsb_vec3 *w_o, double *pdf,
+                            double *rho)
+{
+    if (n == 0) return TSB_OK;
+    if (!model || !w_i || !u || !w_o || !pdf || !rho) return TSB_ERR_NULL;
+    tsb_status first = TSB_OK;
+    int vector = model->path == TSB_PATH_VECTOR && tsb_model_check(model) == TSB_OK;
+    kconst kc;
+    lobe_model lm;
+    kblock b;
+    sampler_fn sampler = sampler_pick();
+    if (vector) {
+        kconst_of(model, &kc);
+        lobe_model_of(model, &lm);
+        /* c = 0 (D = 1, alpha uniform in sqrt) and no facet lobe: one at a
+         * time */
+        vector = lm.k2 > 0.0 && lm.spec;
+    }
+    for (size_t base = 0; base < n; base += BLOCK) {
+        int nb = n - base < BLOCK ? (int)(n - base) : BLOCK;
+        if (vector)
+            sampler(&kc, &lm, nb, w_i + base, u + 3 * base, w_o + base, pdf + base,
+                    &b, rho + 3 * base);
+        for (int j = 0; j < nb; ++j) {
+            if (vector && b.ok[j]) continue;
+            size_t p = base + (size_t)j;
+            tsb_status st = tsb_sample_dir(model, w_i[p], u[3 * p], u[3 * p + 1],
+                                           u[3 * p + 2], w_o + p, pdf + p, rho + 3 * p);
             if (st != TSB_OK && first == TSB_OK) first = st;
         }
     }

@@ -148,6 +148,47 @@ TSB_FAST_INLINE double tsb_fast_exp(double t)
     return p * scale;
 }
 
+/* log(1 + x) for -1 < x <= 0 (the sampler's -log1p(-u T)), within 4 ulp
+ * of libm's log1p (test_batch holds it to 6 ulp), with no branch and no
+ * call: u = 1 + x rounded, c = (u - 1) - x its rounding error, and
+ * log1p(x) = log(u) - c / u to first order in c; log(u) = e ln 2 +
+ * log(m) with u = 2^e m, m in [sqrt(1/2), sqrt(2)), and log(m) =
+ * 2 atanh(f), f = (m - 1) / (m + 1), |f| <= 0.1716, by its series to f^23
+ * (the rest is below 1e-18 relative). e comes from the exponent field by
+ * adding the bits to 2^52 as a double: no conversion of an integer, which
+ * AVX2 has no vector form of. */
+TSB_FAST_INLINE double tsb_fast_log1p(double x)
+{
+    const double ln2_hi = 6.93147180369123816490e-01; /* 32 bits */
+    const double ln2_lo = 1.90821492927058770002e-10;
+    double u = 1.0 + x, c = (u - 1.0) - x;
+    unsigned long long bits, mbits, ebits;
+    memcpy(&bits, &u, sizeof bits);
+    mbits = (bits & 0x000fffffffffffffull) | 0x3ff0000000000000ull; /* [1, 2) */
+    ebits = (bits >> 52) | 0x4330000000000000ull; /* 2^52 + biased exponent */
+    double m, e;
+    memcpy(&m, &mbits, sizeof m);
+    memcpy(&e, &ebits, sizeof e);
+    e -= 0x1p52 + 1023.0;
+    int big = m > 1.41421356237309504880;
+    m = big ? 0.5 * m : m;
+    e = big ? e + 1.0 : e;
+    double f = (m - 1.0) / (m + 1.0), f2 = f * f;
+    double p = 2.0 / 23.0;
+    p = p * f2 + 2.0 / 21.0;
+    p = p * f2 + 2.0 / 19.0;
+    p = p * f2 + 2.0 / 17.0;
+    p = p * f2 + 2.0 / 15.0;
+    p = p * f2 + 2.0 / 13.0;
+    p = p * f2 + 2.0 / 11.0;
+    p = p * f2 + 2.0 / 9.0;
+    p = p * f2 + 2.0 / 7.0;
+    p = p * f2 + 2.0 / 5.0;
+    p = p * f2 + 2.0 / 3.0;
+    double logm = 2.0 * f + f * f2 * p;
+    return e * ln2_hi + ((e * ln2_lo + logm) - c / u);
+}
+
 /* 1 / l for a vector of squared length l2 within 1e-8 of 1: one Newton
  * step from 1, 1.5 - l2 / 2, whose error (3/8) (l2 - 1)^2 is below 4e-17:
  * no square root and no division. */

@@ -36,56 +36,19 @@
  * function, so they change the variance, never the density. */
 #include "core.h"
 #include "fast.h"
+#include "sample.h"
 
 #include <math.h>
 
-/* The mixture for one model and w_i: probability of the facet lobe. */
-typedef struct lobes {
-    double p_spec;   /* in [0, 1]                                       */
-    double k2;       /* k^2, per radian^2 (0: D = 1)                    */
-    double T;        /* 1 - exp(-K)                                     */
-    double KT;       /* K / T                                           */
-} lobes;
-
+/* The mixture for one model and w_i. */
 TSB_FAST_INLINE void lobes_of(const tsb_model *m, double cos_i, lobes *l)
 {
-    int spec = 0, diff = 0;
-    double ms = 0.0, md = 0.0, mn = 0.0, mk = 0.0;
-    for (int c = 0; c < TSB_CHANNELS; ++c) {
-        ms += m->mat.s[c];
-        md += m->mat.rho_d[c];
-        mn += m->mat.n[c];
-        mk += m->mat.k[c];
-        if (m->mat.s[c] > 0.0) spec = 1;
-    }
-    if ((m->mat.effects & TSB_EFFECT_DIFFUSE) && md > 0.0) diff = 1;
-    if (spec && diff) {
-        /* F at the mirror's facet angle by Schlick's form from the mean
-         * index: an estimate for a weight, one division */
-        double F = 1.0;
-        if (m->mat.effects & TSB_EFFECT_FRESNEL) {
-            double n = mn / TSB_CHANNELS, k = mk / TSB_CHANNELS, x = 1.0 - cos_i;
-            double F0 = ((n - 1.0) * (n - 1.0) + k * k) / ((n + 1.0) * (n + 1.0) + k * k);
-            F = F0 + (1.0 - F0) * (x * x) * (x * x) * x;
-        }
-        double ws = 4.0 * m->norm * ms * F, wd = TSB_PI * md;
-        double p = ws / (ws + wd);
-        l->p_spec = !(p >= 0.1) ? 0.1 : (p > 0.9 ? 0.9 : p);
-    } else {
-        l->p_spec = spec ? 1.0 : 0.0;
-    }
-    double k = m->mat.c / TSB_DEG;
-    double K = k * k * (0.25 * TSB_PI * TSB_PI);
-    l->k2 = k * k;
-    if (K > 0.0) {
-        /* 1 - exp(-K) loses nothing for K > 1 and costs less than expm1 */
-        l->T = K > 1.0 ? 1.0 - exp(-K) : -expm1(-K);
-        l->KT = K / l->T;
-    } else {
-        l->k2 = 0.0;
-        l->T = 0.0;
-        l->KT = 1.0;
-    }
+    lobe_model lm;
+    lobe_model_of(m, &lm);
+    l->p_spec = lobe_weight(&lm, cos_i);
+    l->k2 = lm.k2;
+    l->T = lm.T;
+    l->KT = lm.KT;
 }
 
 /* What the density computed of the pair, for rho (tsb_sample_dir): set
@@ -118,14 +81,8 @@ TSB_FAST_INLINE double mixture_pdf(const lobes *l, const double i[3],
             lxy = hypot(s[0], s[1]);
         }
         if (ls > 0.0) {
-            double alpha = tsb_fast_alpha(lxy, fabs(s[2])); /* of the upward h */
-            double D = exp(-l->k2 * alpha * alpha);
-            /* p_h / (4 |w_o . h|) = p_h / (2 |s|), with alpha / sin(alpha) =
-             * alpha |s| / |s_xy|: one division */
-            double C = 4.0 / (TSB_PI * TSB_PI * TSB_PI) * l->KT * D;
-            ps = lxy > 0.0 ? C * alpha / (2.0 * lxy) : C / (2.0 * ls);
-            if (!(ps >= DBL_MIN)) ps = DBL_MIN;
-            if (!(ps <= DBL_MAX)) ps = DBL_MAX;
+            double alpha, D;
+            ps = facet_density(l->k2, l->KT, lxy, ls, fabs(s[2]), 1, &alpha, &D);
             if (g && i[2] > 1e-100 && o[2] > 1e-100 && ss > 0.01) {
                 g->ok = 1;
                 g->ss = ss;
@@ -156,69 +113,22 @@ TSB_FAST_INLINE int rho_of_geom(const tsb_model *m, const lobes *l, const double
     return tsb_fast_channels(m, 0.5 * g->ls, g->D * q, err, rho);
 }
 
-/* sin a and cos a for |a| <= pi/2 by their Taylor series to a^23 and a^22
- * (the first term left out is below 2e-17 there): the range needs none of
- * libm's argument reduction, and the two sincos calls were 15% of a
- * sample. */
-TSB_FAST_INLINE void sincos_half(double a, double *s, double *c)
-{
-    double x = a * a;
-    *c = 1.0 + x * (-1.0 / 2 + x * (1.0 / 24 + x * (-1.0 / 720 + x * (1.0 / 40320 +
-         x * (-1.0 / 3628800 + x * (1.0 / 479001600 + x * (-1.0 / 87178291200.0 +
-         x * (1.0 / 20922789888000.0 + x * (-1.0 / 6402373705728000.0 +
-         x * (1.0 / 2432902008176640000.0 + x * (-1.0 / 1.1240007277776077e21)))))))))));
-    *s = a * (1.0 + x * (-1.0 / 6 + x * (1.0 / 120 + x * (-1.0 / 5040 + x * (1.0 / 362880 +
-         x * (-1.0 / 39916800 + x * (1.0 / 6227020800.0 + x * (-1.0 / 1307674368000.0 +
-         x * (1.0 / 355687428096000.0 + x * (-1.0 / 121645100408832000.0 +
-         x * (1.0 / 51090942171709440000.0 + x * (-1.0 / 2.585201673888498e22))))))))))));
-}
-
-/* sin and cos of phi = 2 pi u, u in [0, 1): of b = pi u - pi/2 in
- * [-pi/2, pi/2), then sin(pi u) = cos b, cos(pi u) = -sin b and the double
- * angle. */
-TSB_FAST_INLINE void sincos_turn(double u, double *s, double *c)
-{
-    double sb, cb;
-    sincos_half(TSB_PI * u - 0.5 * TSB_PI, &sb, &cb);
-    double sh = cb, ch = -sb; /* of pi u */
-    *s = 2.0 * sh * ch;
-    *c = (ch - sh) * (ch + sh);
-}
-
 /* The facet lobe: h from (u2, u3), w_o its reflection of w_i. */
 TSB_FAST_INLINE void sample_facet(const lobes *l, const double i[3], double u2,
-                         double u3, double o[3])
+                                  double u3, double o[3])
 {
-    double alpha;
-    if (l->k2 > 0.0)
-        alpha = sqrt(-log1p(-u2 * l->T) / l->k2);
-    else
-        alpha = 0.5 * TSB_PI * sqrt(u2);
-    if (!(alpha <= 0.5 * TSB_PI)) alpha = 0.5 * TSB_PI;
     double sa, ca, sp, cp;
-    sincos_half(alpha, &sa, &ca);
+    sincos_half(facet_alpha(l->k2, l->T, u2, 1), &sa, &ca);
     sincos_turn(u3, &sp, &cp);
-    double h[3] = { sa * cp, sa * sp, ca };
-    double d = i[0] * h[0] + i[1] * h[1] + i[2] * h[2];
-    for (int c = 0; c < 3; ++c) o[c] = 2.0 * d * h[c] - i[c];
+    facet_dir(i[0], i[1], i[2], sa, ca, sp, cp, &o[0], &o[1], &o[2]);
 }
 
-/* The cosine lobe. u2 < 1, so cos th > 0. */
+/* The cosine lobe. */
 TSB_FAST_INLINE void sample_cosine(double u2, double u3, double o[3])
 {
-    double r = sqrt(u2), sp, cp;
+    double sp, cp;
     sincos_turn(u3, &sp, &cp);
-    o[0] = r * cp;
-    o[1] = r * sp;
-    o[2] = sqrt(1.0 - u2);
-}
-
-/* u in [0, 1] (1 is taken as the largest double below 1), else 0. */
-TSB_FAST_INLINE int unit_u(double u, double *out)
-{
-    if (!(u >= 0.0 && u <= 1.0)) return 0;
-    *out = u < 1.0 ? u : 1.0 - 0x1p-53;
-    return 1;
+    cosine_dir(u2, sp, cp, &o[0], &o[1], &o[2]);
 }
 
 /* tsb_sample_pdf_scaled and tsb_sample_dir are written once each (the
@@ -269,6 +179,10 @@ TSB_FAST_INLINE tsb_status sample_body(const tsb_model *m, tsb_vec3 w_i, double 
     w_o->x = o[0];
     w_o->y = o[1];
     w_o->z = o[2];
+    /* the density of *w_o as tsb_pdf() takes it, normalized once more: so
+     * that pdf is tsb_pdf()'s to the last bit (near w_o = -w_i it hangs on
+     * the last bits of o) */
+    tsb_fast_unit(*w_o, o);
     pair_geom g;
     *pdf = mixture_pdf(&l, i, o, &g);
     if (!(o[2] >= 0.0)) return TSB_OK; /* below the horizon: rho = 0 */

@@ -131,7 +131,9 @@ static void random_pairs(void **state)
  * 3e-16 relative of atan2 (2 ulp; fdlibm's polynomial is within 1 ulp,
  * the reduction adds one), on 10^6 random arguments over 16 decades of
  * y / x; exp(-t) within 3.4e-16 (3 ulp) of libm's on 10^6 random t in
- * [0, 708], denser near 0, and at the ends; and F within its own bound of
+ * [0, 708], denser near 0, and at the ends; log1p(x) within 6.7e-16 (6
+ * ulp; 4 seen) on 10^6 random x in (-1, 0] over 17 decades and at the ends; and F
+ * within its own bound of
  * fresnel.c, a bound of at most 4e-15, on a grid of cos psi' for metals,
  * dielectrics and the ends of the index range, away from the critical
  * angle (where tsb_fast_fresnel's bound grows, and the fresnel_edges case
@@ -162,6 +164,18 @@ static void fast_parts(void **state)
     }
     printf("tsb_fast_exp vs exp: worst %.3g\n", worst);
     assert_true(worst <= 3.4e-16);
+    worst = 0.0;
+    const double lends[] = { 0.0, -1e-300, -1e-17, -0x1p-53, -0.5, -(1.0 - 0x1p-53) };
+    for (int j = 0; j < 1000000 + 6; ++j) {
+        double u = tsb_rng_unit(&r);
+        double x = j < 6 ? lends[j] : -u * pow(10.0, -17.0 * tsb_rng_unit(&r));
+        if (j % 3 == 0 && j >= 6) x = -u; /* the whole range, near -1 too */
+        double a = log1p(x), b = tsb_fast_log1p(x);
+        double e = a == b ? 0.0 : fabs(a - b) / fabs(a);
+        if (e > worst) worst = e;
+    }
+    printf("tsb_fast_log1p vs log1p: worst %.3g\n", worst);
+    assert_true(worst <= 6.7e-16);
     const double nk[][2] = { { 0.769, 6.078 }, { 0.156, 3.602 }, { 1.7455, 0.0 },
                              { 1.5, 0.0 }, { 1.0 + 1e-9, 0.0 }, { 1.0, 1e-6 },
                              { 1e6, 1e6 }, { 1e-6, 1e6 }, { 3.0, 0.01 } };
@@ -314,6 +328,85 @@ static void sample_rho(void **state)
     assert_true(worst <= 1e-13);
 }
 
+/* tsb_sample_dir_n against tsb_sample_dir sample by sample, for every
+ * preset, a sharp and a broad lobe and every effects setting: the same
+ * status (the first non-OK in order, and each error sample's zeros); w_o
+ * unit and tsb_sample_dir's w_o but for its last bits (within 1e-14 + 1e-15
+ * / (1 - u2): the inverse CDF steepens as u2 -> 1); pdf tsb_pdf's at the
+ * returned w_o and rho tsb_eval's there, to 1e-13; rho 0 below the
+ * horizon. The w_i are random (unit, of other lengths, grazing), with
+ * some below the horizon, zero or NaN, and some u outside [0, 1]. */
+static void sample_n(void **state)
+{
+    (void)state;
+    enum { N = 3000 };
+    static tsb_vec3 wi[N], wo[N];
+    static double u[3 * N], pdf[N], rho[3 * N];
+    tsb_rng r = { 91 };
+    for (int j = 0; j < N; ++j) {
+        wi[j] = rand_dir(&r, j % 50 != 0);            /* some below */
+        if (j % 7 == 0) {                              /* unit */
+            double l = sqrt(wi[j].x * wi[j].x + wi[j].y * wi[j].y + wi[j].z * wi[j].z);
+            wi[j] = v3(wi[j].x / l, wi[j].y / l, wi[j].z / l);
+        }
+        if (j % 9 == 0) wi[j].z *= 1e-4;               /* near grazing */
+        for (int k = 0; k < 3; ++k) u[3 * j + k] = tsb_rng_unit(&r);
+        if (j % 11 == 0) u[3 * j + 1] = 1.0 - 1e-9 * tsb_rng_unit(&r); /* steep */
+    }
+    wi[5] = v3(0, 0, 0);
+    wi[6] = v3(NAN, 0, 1);
+    u[3 * 8] = -0.1;
+    u[3 * 9 + 1] = NAN;
+    u[3 * 10 + 2] = 1.0;
+    u[3 * 12] = 1.5;
+    double worst_w = 0.0, worst_p = 0.0, worst_r = 0.0;
+    tsb_model m;
+    for (size_t k = 0; model_at(k, &m); ++k) {
+        tsb_status st = tsb_sample_dir_n(&m, N, wi, u, wo, pdf, rho), first = TSB_OK;
+        for (int j = 0; j < N; ++j) {
+            tsb_vec3 o;
+            double p, rr[3];
+            tsb_status s1 = tsb_sample_dir(&m, wi[j], u[3 * j], u[3 * j + 1], u[3 * j + 2],
+                                           &o, &p, rr);
+            if (s1 != TSB_OK && first == TSB_OK) first = s1;
+            if (s1 != TSB_OK && s1 != TSB_ERR_OVERFLOW && s1 != TSB_ERR_DIVERGENT) {
+                assert_true(wo[j].x == 0.0 && wo[j].y == 0.0 && wo[j].z == 0.0);
+                assert_true(pdf[j] == 0.0 && rho[3 * j] == 0.0);
+                continue;
+            }
+            double dw = fmax(fabs(wo[j].x - o.x), fmax(fabs(wo[j].y - o.y), fabs(wo[j].z - o.z)));
+            double steep = 1e-14 + 1e-15 / (1.0 - fmin(u[3 * j + 1], 1.0 - 0x1p-53));
+            if (dw > steep)
+                print_error("model %zu sample %d: w_o off by %.3g (allowed %.3g)\n", k, j, dw, steep);
+            assert_true(dw <= steep);
+            worst_w = fmax(worst_w, dw / steep);
+            assert_close(wo[j].x * wo[j].x + wo[j].y * wo[j].y + wo[j].z * wo[j].z, 1.0, 1e-14, 0);
+            double pp, re[3];
+            assert_int_equal(tsb_pdf(&m, wi[j], wo[j], &pp), TSB_OK);
+            double ep = fabs(pdf[j] - pp) / pp;
+            worst_p = fmax(worst_p, ep);
+            if (ep > 1e-13)
+                print_error("model %zu (c %g effects %u) sample %d: w_i (%.17g %.17g %.17g) "
+                            "u (%.17g %.17g %.17g) w_o (%.17g %.17g %.17g): pdf %.17g vs %.17g\n",
+                            k, m.mat.c, m.mat.effects, j, wi[j].x, wi[j].y, wi[j].z, u[3 * j],
+                            u[3 * j + 1], u[3 * j + 2], wo[j].x, wo[j].y, wo[j].z, pdf[j], pp);
+            assert_true(ep <= 1e-13);
+            tsb_status s2 = tsb_eval(&m, wi[j], wo[j], re);
+            assert_true(s2 == TSB_OK || s2 == s1);
+            if (wo[j].z < 0.0) assert_true(rho[3 * j] == 0.0 && rho[3 * j + 2] == 0.0);
+            double er = rel3(rho + 3 * j, re);
+            worst_r = fmax(worst_r, er);
+            assert_true(er <= 1e-13);
+        }
+        assert_int_equal(st, first);
+    }
+    printf("tsb_sample_dir_n: w_o %.3g of its allowance; pdf vs tsb_pdf %.3g; "
+           "rho vs tsb_eval %.3g\n", worst_w, worst_p, worst_r);
+    assert_int_equal(tsb_sample_dir_n(&m, 0, NULL, NULL, NULL, NULL, NULL), TSB_OK);
+    assert_int_equal(tsb_sample_dir_n(NULL, 1, wi, u, wo, pdf, rho), TSB_ERR_NULL);
+    assert_int_equal(tsb_sample_dir_n(&m, 1, wi, NULL, wo, pdf, rho), TSB_ERR_NULL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -322,6 +415,7 @@ int main(void)
         cmocka_unit_test(fast_parts),
         cmocka_unit_test(fresnel_edges),
         cmocka_unit_test(sample_rho),
+        cmocka_unit_test(sample_n),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

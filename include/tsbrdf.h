@@ -436,8 +436,8 @@ TSB_API tsb_status tsb_pdf(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
  * inverse CDF is steep, as u2 -> 1, and stays below 1e-11), and pdf[j] and
  * rho are tsb_pdf()'s and tsb_eval()'s at (w_i[j], w_o[j]) to 1e-13
  * relative. A sample those forms do not hold for (near w_o = -w_i, a w_i
- * of extreme length, a material without the facet lobe or with c = 0, an
- * error) is drawn by tsb_sample_dir() itself. Every sample is drawn
+ * not of unit length to 1e-8, a material without the facet lobe or with
+ * c = 0, an error) is drawn by tsb_sample_dir() itself, at its speed. Every sample is drawn
  * whatever the others give; the status is the first non-OK status in
  * sample order that tsb_sample_dir() returns for a sample (that sample
  * holds what it gives: zeros for an error), else TSB_OK. n = 0 is TSB_OK;

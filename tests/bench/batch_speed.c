@@ -1,6 +1,7 @@
 /* batch_speed.c - evaluations per second on one thread: the careful path
  * alone (tsb_eval_careful: what tsb_eval was before its fast path), tsb_eval
- * pair by pair, tsb_eval_n in one call, and tsb_sample_dir, on 10^6 random
+ * pair by pair, tsb_eval_n in one call, tsb_sample_dir sample by sample and
+ * tsb_sample_dir_n in one call, on 10^6 random
  * pairs (both directions uniform over the upper hemisphere) for paper-al
  * and gold. A program, not a test: it measures and asserts nothing. Rows
  * run interleaved in rounds; it prints the medians over the rounds of
@@ -33,6 +34,10 @@ static tsb_vec3 dir(void)
     return v;
 }
 
+/* tsb_sample_dir_n's outputs */
+static tsb_vec3 *sampled;
+static double *pdfs;
+
 typedef struct { double wall, cpu; } stamp;
 static stamp now(void)
 {
@@ -44,8 +49,9 @@ static stamp now(void)
 }
 
 #define ROUNDS_MAX 99
-#define ROWS 8 /* what x material */
-static const char *whats[4] = { "careful", "eval", "eval_n", "sample" };
+#define WHATS 5
+#define ROWS (2 * WHATS) /* what x material */
+static const char *whats[WHATS] = { "careful", "eval", "eval_n", "sample", "sample_n" };
 
 static int cmp(const void *a, const void *b)
 {
@@ -78,13 +84,16 @@ static void run(int what, const tsb_model *m, size_t n, const tsb_vec3 *wi,
     } else if (what == 2) {
         tsb_eval_n(m, n, wi, wo, rho);
         for (size_t j = 0; j < n; ++j) sum += rho[3 * j];
-    } else {
+    } else if (what == 3) {
         for (size_t j = 0; j < n; ++j) {
             tsb_vec3 o;
             double pdf, r[3];
             tsb_sample_dir(m, wi[j], u[j][0], u[j][1], u[j][2], &o, &pdf, r);
             sum += r[0] * o.z / pdf;
         }
+    } else {
+        tsb_sample_dir_n(m, n, wi, &u[0][0], sampled, pdfs, rho);
+        for (size_t j = 0; j < n; ++j) sum += rho[3 * j] * sampled[j].z / pdfs[j];
     }
     stamp t1 = now();
     *wall = n / (t1.wall - t0.wall) * 1e-6;
@@ -102,7 +111,9 @@ int main(int argc, char **argv)
     }
     tsb_vec3 *wi = malloc(n * sizeof *wi), *wo = malloc(n * sizeof *wo);
     double *rho = malloc(3 * n * sizeof *rho), (*u)[3] = malloc(n * sizeof *u);
-    if (!wi || !wo || !rho || !u) return 1;
+    sampled = malloc(n * sizeof *sampled);
+    pdfs = malloc(n * sizeof *pdfs);
+    if (!wi || !wo || !rho || !u || !sampled || !pdfs) return 1;
     for (size_t j = 0; j < n; ++j) {
         wi[j] = dir();
         wo[j] = dir();
@@ -121,19 +132,19 @@ int main(int argc, char **argv)
     double sink[ROWS];
     for (int r = 0; r < rounds; ++r)
         for (int row = 0; row < ROWS; ++row) {
-            run(row % 4, &models[row / 4], n, wi, wo, u, rho, &wall[row][r],
+            run(row % WHATS, &models[row / WHATS], n, wi, wo, u, rho, &wall[row][r],
                 &cpu[row][r], &sink[row]);
-            if (row % 4 == 3)
-                for (int k = row - 3; k <= row; ++k)
-                    ratio[k][r] = cpu[k][r] / cpu[row - 2][r]; /* over eval */
+            if (row % WHATS == WHATS - 1)
+                for (int k = row - (WHATS - 1); k <= row; ++k)
+                    ratio[k][r] = cpu[k][r] / cpu[row - (WHATS - 2)][r]; /* over eval */
         }
     printf("%zu random pairs, one thread, medians of %d rounds (M/s)\n", n, rounds);
     printf("%-8s %-9s %8s %8s %10s  %s\n", "what", "material", "wall", "cpu",
            "cpu/eval", "checksum");
     for (int row = 0; row < ROWS; ++row)
-        printf("%-8s %-9s %8.2f %8.2f %10.2f  %.6g\n", whats[row % 4],
-               mats[row / 4], median(wall[row], rounds), median(cpu[row], rounds),
+        printf("%-8s %-9s %8.2f %8.2f %10.2f  %.6g\n", whats[row % WHATS],
+               mats[row / WHATS], median(wall[row], rounds), median(cpu[row], rounds),
                median(ratio[row], rounds), sink[row]);
-    free(wi); free(wo); free(rho); free(u);
+    free(wi); free(wo); free(rho); free(u); free(sampled); free(pdfs);
     return 0;
 }

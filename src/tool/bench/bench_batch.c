@@ -1,7 +1,8 @@
 /* bench_batch.c - "tsbrdf bench": what a renderer calls per sample, side
  * by side on the same random pairs (batch): the careful path alone (what
  * tsb_eval was before its fast path, src/core/fast.h), tsb_eval one pair at
- * a time, tsb_eval_n over all of them, and tsb_sample_dir. */
+ * a time, tsb_eval_n over all of them, tsb_sample_dir one sample at a time
+ * and tsb_sample_dir_n over all of them. */
 #include "bench.h"
 #include "core.h" /* tsb_eval_careful */
 
@@ -10,8 +11,8 @@
 
 /* batch: seconds per 10^6 calls on one thread at the merl-lookup pairs
  * (w_i, w_o independently uniform in solid angle); the errors of tsb_eval
- * and tsb_eval_n are against the careful path at each pair,
- * tsb_sample_dir's u from splitmix64. */
+ * and tsb_eval_n are against the careful path at each pair; the samplers'
+ * u from splitmix64, drawn before the timing, the same for both. */
 int bench_task_batch(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
 {
     const bench_plan *p = b->plan;
@@ -19,18 +20,28 @@ int bench_task_batch(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
     double *one = malloc(sizeof *one * 3 * (size_t)n);
     double *all = malloc(sizeof *all * 3 * (size_t)n);
     double *ref = malloc(sizeof *ref * 3 * (size_t)n);
+    double *u = malloc(sizeof *u * 3 * (size_t)n);
+    double *pdf = malloc(sizeof *pdf * (size_t)n);
+    tsb_vec3 *w = malloc(sizeof *w * (size_t)n);
     const double per = 1e6 / (double)n;
+    rng g;
     volatile double sink = 0.0; /* the calls are not elided */
     err_acc e;
     int r;
     long i;
 
-    if (!one || !all || !ref) {
+    if (!one || !all || !ref || !u || !pdf || !w) {
         free(one);
         free(all);
         free(ref);
+        free(u);
+        free(pdf);
+        free(w);
         return bench_failed(b, "batch", TSB_ERR_NOMEM, NULL);
     }
+    g.s = BENCH_SEED + 2u;
+    for (i = 0; i < 3 * n; i++)
+        u[i] = cli_rng_unit(&g);
     for (r = 0; r < p->repeat; r++) {
         double t0 = bench_now();
         for (i = 0; i < n; i++)
@@ -61,24 +72,28 @@ int bench_task_batch(bench *b, const tsb_vec3 *wi, const tsb_vec3 *wo)
     bench_put_row(b, "batch", "tsb_eval_n", bench_median(b->times, p->repeat) * per,
                   -1, &e);
     for (r = 0; r < p->repeat; r++) {
-        rng g;
-        double t0;
-        g.s = BENCH_SEED + 2u;
-        t0 = bench_now();
-        for (i = 0; i < n; i++) {
-            tsb_vec3 w;
-            double pdf, rho[TSB_CHANNELS];
-            double u1 = cli_rng_unit(&g), u2 = cli_rng_unit(&g),
-                   u3 = cli_rng_unit(&g);
-            if (tsb_sample_dir(&b->model, wi[i], u1, u2, u3, &w, &pdf, rho) == TSB_OK)
-                sink += pdf;
-        }
+        double t0 = bench_now();
+        for (i = 0; i < n; i++)
+            if (tsb_sample_dir(&b->model, wi[i], u[3 * i], u[3 * i + 1], u[3 * i + 2],
+                               w + i, pdf + i, one + 3 * i) == TSB_OK)
+                sink += pdf[i];
         b->times[r] = bench_now() - t0;
     }
     bench_put_row(b, "batch", "tsb_sample_dir",
                   bench_median(b->times, p->repeat) * per, -1, NULL);
+    for (r = 0; r < p->repeat; r++) {
+        double t0 = bench_now();
+        tsb_sample_dir_n(&b->model, (size_t)n, wi, u, w, pdf, all);
+        b->times[r] = bench_now() - t0;
+        sink += pdf[0];
+    }
+    bench_put_row(b, "batch", "tsb_sample_dir_n",
+                  bench_median(b->times, p->repeat) * per, -1, NULL);
     free(one);
     free(all);
     free(ref);
+    free(u);
+    free(pdf);
+    free(w);
     return CLI_OK;
 }

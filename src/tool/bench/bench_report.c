@@ -155,8 +155,9 @@ void bench_put_references(const bench *b)
                              "(tsb_eval before its fast path), tsb_eval pair "
                              "by pair and tsb_eval_n over all of them (max and "
                              "rms relative error against the careful path), "
-                             "tsb_sample_dir (u from splitmix64); seconds per "
-                             "10^6 calls.");
+                             "tsb_sample_dir sample by sample and "
+                             "tsb_sample_dir_n over all of them (u from "
+                             "splitmix64); seconds per 10^6 calls.");
 }
 
 /* The tasks that have errors, in table order, each one series. */

@@ -136,7 +136,7 @@ void bench_flush_rows(bench *b)
             printf("%s,%s,%s,%s,%s,%s\n", r->task, r->setting, sec, bytes,
                    mx, rms);
         else
-            printf("%-18s %-13s %10s %10s %11s %11s\n", r->task, r->setting,
+            printf("%-18s %-16s %10s %10s %11s %11s\n", r->task, r->setting,
                    sec, bytes, mx, rms);
     }
     bench_flush_stdout(b);

@@ -126,10 +126,11 @@ static const cli_help help = {
     "  effects-lobes the lobes write (N = 256) likewise, error vs the\n"
     "                all-on image\n"
     "  rgl-bake      tsb_rgl_bake_file at 64x160 (the default): seconds, bytes\n"
-    "  batch         tsb_eval, tsb_eval_n and tsb_sample_dir at the lookup\n"
-    "                pairs, seconds per 10^6 on one thread, beside the\n"
-    "                careful path alone (tsb_eval before its fast path);\n"
-    "                the error of tsb_eval and tsb_eval_n vs that path\n"
+    "  batch         tsb_eval, tsb_eval_n, tsb_sample_dir and tsb_sample_dir_n\n"
+    "                at the lookup pairs, seconds per 10^6 on one thread,\n"
+    "                beside the careful path alone (tsb_eval before its\n"
+    "                fast path); the error of tsb_eval and tsb_eval_n vs\n"
+    "                that path\n"
     "The G, rho, lookup and albedo loops run on one thread; bakes and lobes\n"
     "use OpenMP's default threads. A default run takes about a minute on\n"
     "two idle cores (44 s measured; longer when they are busy) and --quick\n"
@@ -240,7 +241,7 @@ static int run(bench *b, const char *material)
                "%s\n\n",
                material, effects, p->repeat, p->repeat == 1 ? "" : "s",
                p->quick ? ", --quick sizes" : "");
-        printf("%-18s %-13s %10s %10s %11s %11s\n", "task", "setting",
+        printf("%-18s %-16s %10s %10s %11s %11s\n", "task", "setting",
                "seconds", "bytes", "max_rel_err", "rms_rel_err");
     }
     bench_flush_stdout(b);

@@ -55,6 +55,9 @@
     !defined(TSB_NO_CLONES)
 #define TSB_DISPATCH 1
 #define TSB_HAS_FMA() __builtin_cpu_supports("fma")
+/* The one-pair FMA forms (tsb_eval, tsb_sample_dir, tsb_pdf): FMA, and
+ * a * b + c fused, which -std=c99 leaves off */
+#define TSB_FMA_FORM __attribute__((target("fma"), optimize("fp-contract=fast")))
 #endif
 
 /* A pair whose fast value may differ from the careful one by more than

@@ -257,7 +257,7 @@ TSB_FAST_INLINE int eval_fast(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
  * fused (the polynomials of alpha and F are chains of them, and one pair
  * at a time waits on each), and the baseline. */
 #ifdef TSB_DISPATCH
-__attribute__((target("fma"), optimize("fp-contract=fast"))) static int
+TSB_FMA_FORM static int
 eval_fast_fma(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o, double rho[TSB_CHANNELS])
 {
     return eval_fast(m, w_i, w_o, rho);

@@ -40,7 +40,12 @@
 
 #include <math.h>
 
-/* The mixture for one model and w_i. */
+/* The mixture for one model and w_i: probability of the facet lobe. */
+typedef struct lobes {
+    double p_spec;    /* in [0, 1]                                       */
+    double k2, T, KT; /* as lobe_model (sample.h)                         */
+} lobes;
+
 TSB_FAST_INLINE void lobes_of(const tsb_model *m, double cos_i, lobes *l)
 {
     lobe_model lm;
@@ -64,7 +69,7 @@ typedef struct pair_geom {
  * reach w_o, so that pdf > 0 wherever a sample can land. g (if not NULL)
  * receives the facet geometry. */
 TSB_FAST_INLINE double mixture_pdf(const lobes *l, const double i[3],
-                          const double o[3], pair_geom *g)
+                                   const double o[3], pair_geom *g)
 {
     double pd = 0.0, ps = 0.0;
     if (g) g->ok = 0;
@@ -99,9 +104,9 @@ TSB_FAST_INLINE double mixture_pdf(const lobes *l, const double i[3],
 /* rho at the sampled pair from the density's geometry, along fast.h's
  * path (tsb_eval()'s first path, on the same quantities): 1 when its bound
  * holds, else 0 (the caller asks tsb_eval()). */
-TSB_FAST_INLINE int rho_of_geom(const tsb_model *m, const lobes *l, const double i[3],
-                       const double o[3], const pair_geom *g,
-                       double rho[TSB_CHANNELS])
+TSB_FAST_INLINE int rho_of_geom(const tsb_model *m, const lobes *l,
+                                const double i[3], const double o[3],
+                                const pair_geom *g, double rho[TSB_CHANNELS])
 {
     if (!g->ok) return 0;
     double t2 = l->k2 * g->alpha * g->alpha;
@@ -197,7 +202,6 @@ TSB_FAST_INLINE tsb_status sample_body(const tsb_model *m, tsb_vec3 w_i, double 
 }
 
 #ifdef TSB_DISPATCH
-#define TSB_FMA_FORM __attribute__((target("fma"), optimize("fp-contract=fast")))
 TSB_FMA_FORM static tsb_status pdf_fma(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
                                        double scale, double *pdf)
 {

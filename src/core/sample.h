@@ -23,12 +23,6 @@ typedef struct lobe_model {
     double KT;               /* K / T                                           */
 } lobe_model;
 
-/* The mixture for one model and w_i: probability of the facet lobe. */
-typedef struct lobes {
-    double p_spec;   /* in [0, 1]                                       */
-    double k2, T, KT; /* as lobe_model                                   */
-} lobes;
-
 TSB_FAST_INLINE void lobe_model_of(const tsb_model *m, lobe_model *lm)
 {
     double ms = 0.0, md = 0.0, mn = 0.0, mk = 0.0;

@@ -10,7 +10,7 @@
  * but sqrt (an instruction; alpha and exp are fast.h's own polynomials),
  * no branches but selects; -fopenmp-simd, no threads. The kernel is
  * compiled for AVX-512 and AVX2, each with FMA, and the baseline, and the
- * processor picks one at run time (kernel_pick).
+ * processor picks one at run time (form_pick).
  *
  * Every pair the fast path does not hold for (its bound above
  * TSB_FAST_TOL, or a place that needs the careful path: a direction near
@@ -31,7 +31,7 @@
 #include "sample.h"
 
 /* The kernel's forms (fast.h's TSB_DISPATCH): for x86-64 with AVX-512 or
- * AVX2, each with FMA, and the baseline; kernel_pick() chooses. */
+ * AVX2, each with FMA, and the baseline; form_pick() chooses. */
 
 #if defined(_OPENMP) || defined(TSB_OPENMP_SIMD)
 #define TSB_SIMD _Pragma("omp simd")
@@ -306,6 +306,15 @@ typedef void (*sampler_fn)(const kconst *, const lobe_model *, int,
                            const tsb_vec3 *, const double *, tsb_vec3 *,
                            double *, kblock *, double *);
 
+/* The forms, by form_pick(). */
+#ifdef TSB_DISPATCH
+static const kernel_fn kernels[3] = { kernel_base, kernel_avx2, kernel_avx512 };
+static const sampler_fn samplers[3] = { sampler_base, sampler_avx2, sampler_avx512 };
+#else
+static const kernel_fn kernels[1] = { kernel_base };
+static const sampler_fn samplers[1] = { sampler_base };
+#endif
+
 /* The widest form this processor runs: 2 AVX-512, 1 AVX2, 0 the baseline. */
 static int form_pick(void)
 {
@@ -314,24 +323,6 @@ static int form_pick(void)
     if (__builtin_cpu_supports("avx2") && TSB_HAS_FMA()) return 1;
 #endif
     return 0;
-}
-
-static kernel_fn kernel_pick(void)
-{
-#ifdef TSB_DISPATCH
-    int f = form_pick();
-    if (f) return f == 2 ? kernel_avx512 : kernel_avx2;
-#endif
-    return kernel_base;
-}
-
-static sampler_fn sampler_pick(void)
-{
-#ifdef TSB_DISPATCH
-    int f = form_pick();
-    if (f) return f == 2 ? sampler_avx512 : sampler_avx2;
-#endif
-    return sampler_base;
 }
 
 static void kconst_of(const tsb_model *model, kconst *kc)
@@ -367,7 +358,7 @@ tsb_status tsb_eval_n(const tsb_model *model, size_t n, const tsb_vec3 *w_i,
     kconst kc;
     kconst_of(model, &kc);
     kblock b;
-    kernel_fn kernel = kernel_pick();
+    kernel_fn kernel = kernels[form_pick()];
     for (size_t base = 0; base < n; base += BLOCK) {
         int nb = n - base < BLOCK ? (int)(n - base) : BLOCK;
         kernel(&kc, nb, w_i + base, w_o + base, &b, rho + 3 * base);
@@ -392,7 +383,7 @@ tsb_status tsb_sample_dir_n(const tsb_model *model, size_t n, const tsb_vec3 *w_
     kconst kc;
     lobe_model lm;
     kblock b;
-    sampler_fn sampler = sampler_pick();
+    sampler_fn sampler = samplers[form_pick()];
     if (vector) {
         kconst_of(model, &kc);
         lobe_model_of(model, &lm);

@@ -441,7 +441,8 @@ TSB_API tsb_status tsb_pdf(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
  * whatever the others give; the status is the first non-OK status in
  * sample order that tsb_sample_dir() returns for a sample (that sample
  * holds what it gives: zeros for an error), else TSB_OK. n = 0 is TSB_OK;
- * the arrays may then be NULL. */
+ * the arrays may then be NULL. The output arrays must not overlap w_i or
+ * u. */
 TSB_API tsb_status tsb_sample_dir_n(const tsb_model *model, size_t n,
                                     const tsb_vec3 *w_i, const double *u,
                                     tsb_vec3 *w_o, double *pdf, double *rho);

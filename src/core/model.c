@@ -238,14 +238,14 @@ tsb_status tsb_eval_careful(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
 
 /* The fast path of fast.h for one pair: 1 when it holds (rho set), else
  * 0 (rho untouched). */
-TSB_FAST_INLINE int eval_fast(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
+TSB_FAST_INLINE int eval_fast(const tsb_model *m, double ix, double iy, double iz,
+                              double ox, double oy, double oz,
                               double rho[TSB_CHANNELS])
 {
     double kr = m->mat.c / TSB_DEG, cos_d, dq, err;
     int below;
     if (!tsb_fast_pair(kr * kr, (m->mat.effects & TSB_EFFECT_MASKING) != 0,
-                       1, w_i.x, w_i.y, w_i.z, w_o.x, w_o.y, w_o.z,
-                       &cos_d, &dq, &err, &below)) {
+                       1, ix, iy, iz, ox, oy, oz, &cos_d, &dq, &err, &below)) {
         if (!below) return 0;
         rho[0] = rho[1] = rho[2] = 0.0;
         return 1;
@@ -255,19 +255,38 @@ TSB_FAST_INLINE int eval_fast(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
 
 /* eval_fast in two forms (fast.h's TSB_DISPATCH): with FMA, a * b + c
  * fused (the polynomials of alpha and F are chains of them, and one pair
- * at a time waits on each), and the baseline. */
+ * at a time waits on each), and the baseline. The components go as six
+ * doubles, in registers: a tsb_vec3 by value goes through memory, and its
+ * copy for the call, 16 bytes read where 8 were written, stalled the store
+ * forwarding (tsb_eval was ~10% slower). */
 #ifdef TSB_DISPATCH
-TSB_FMA_FORM static int
-eval_fast_fma(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o, double rho[TSB_CHANNELS])
+TSB_FMA_FORM static int eval_fast_fma(const tsb_model *m, double ix, double iy,
+                                      double iz, double ox, double oy, double oz,
+                                      double rho[TSB_CHANNELS])
 {
-    return eval_fast(m, w_i, w_o, rho);
+    return eval_fast(m, ix, iy, iz, ox, oy, oz, rho);
 }
 #endif
 
-static int eval_fast_base(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
-                          double rho[TSB_CHANNELS])
+#if defined(__GNUC__)
+__attribute__((noinline)) /* as careful_way, below */
+#endif
+static int eval_fast_base(const tsb_model *m, double ix, double iy, double iz,
+                          double ox, double oy, double oz, double rho[TSB_CHANNELS])
 {
-    return eval_fast(m, w_i, w_o, rho);
+    return eval_fast(m, ix, iy, iz, ox, oy, oz, rho);
+}
+
+/* tsb_eval_careful, not inlined into tsb_eval: its frame (six saved
+ * registers, 300 bytes of stack) would be every call's (tsb_eval was 4%
+ * slower). */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static tsb_status careful_way(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
+                              double rho[TSB_CHANNELS])
+{
+    return tsb_eval_careful(model, w_i, w_o, rho);
 }
 
 tsb_status tsb_eval(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
@@ -276,14 +295,15 @@ tsb_status tsb_eval(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
     if (!model || !rho) return TSB_ERR_NULL;
     if (model->path == TSB_PATH_VECTOR) {
 #ifdef TSB_DISPATCH
-        int held = TSB_HAS_FMA() ? eval_fast_fma(model, w_i, w_o, rho)
-                                 : eval_fast_base(model, w_i, w_o, rho);
+        int held = TSB_HAS_FMA()
+                       ? eval_fast_fma(model, w_i.x, w_i.y, w_i.z, w_o.x, w_o.y, w_o.z, rho)
+                       : eval_fast_base(model, w_i.x, w_i.y, w_i.z, w_o.x, w_o.y, w_o.z, rho);
 #else
-        int held = eval_fast_base(model, w_i, w_o, rho);
+        int held = eval_fast_base(model, w_i.x, w_i.y, w_i.z, w_o.x, w_o.y, w_o.z, rho);
 #endif
         if (held) return TSB_OK;
     }
-    return tsb_eval_careful(model, w_i, w_o, rho);
+    return careful_way(model, w_i, w_o, rho);
 }
 
 tsb_status tsb_eval_ratio_deg(const tsb_model *model, double psi_deg,

@@ -140,15 +140,16 @@ TSB_FAST_INLINE void sample_cosine(double u2, double u3, double o[3])
  * _body functions) and compiled in two forms (fast.h's TSB_DISPATCH): with
  * FMA, a * b + c fused, and the baseline; one pair at a time waits on the
  * chains of the series and polynomials. Both entry points pick the same
- * form, so that a sample's pdf is tsb_pdf's. */
-TSB_FAST_INLINE tsb_status pdf_body(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
-                                    double scale, double *pdf)
+ * form, so that a sample's pdf is tsb_pdf's. The vectors go by address: a
+ * tsb_vec3 copied for the call stalls store forwarding (see model.c). */
+TSB_FAST_INLINE tsb_status pdf_body(const tsb_model *m, const tsb_vec3 *w_i,
+                                    const tsb_vec3 *w_o, double scale, double *pdf)
 {
     if (!m || !pdf) return TSB_ERR_NULL;
     *pdf = 0.0;
     if (tsb_model_check(m) != TSB_OK) return TSB_ERR_RANGE;
     double i[3], o[3];
-    if (!tsb_fast_unit(w_i, i) || !tsb_fast_unit(w_o, o)) return TSB_ERR_DIRECTION;
+    if (!tsb_fast_unit(*w_i, i) || !tsb_fast_unit(*w_o, o)) return TSB_ERR_DIRECTION;
     if (!(i[2] > 0.0)) return TSB_ERR_RANGE;
     lobes l;
     lobes_of(m, i[2], &l);
@@ -156,8 +157,8 @@ TSB_FAST_INLINE tsb_status pdf_body(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w
     return TSB_OK;
 }
 
-TSB_FAST_INLINE tsb_status sample_body(const tsb_model *m, tsb_vec3 w_i, double u1,
-                                       double u2, double u3, tsb_vec3 *w_o,
+TSB_FAST_INLINE tsb_status sample_body(const tsb_model *m, const tsb_vec3 *w_i,
+                                       double u1, double u2, double u3, tsb_vec3 *w_o,
                                        double *pdf, double rho[TSB_CHANNELS])
 {
     if (!m || !w_o || !pdf || !rho) return TSB_ERR_NULL;
@@ -166,7 +167,7 @@ TSB_FAST_INLINE tsb_status sample_body(const tsb_model *m, tsb_vec3 w_i, double 
     rho[0] = rho[1] = rho[2] = 0.0;
     if (tsb_model_check(m) != TSB_OK) return TSB_ERR_RANGE;
     double i[3], o[3];
-    if (!tsb_fast_unit(w_i, i)) return TSB_ERR_DIRECTION;
+    if (!tsb_fast_unit(*w_i, i)) return TSB_ERR_DIRECTION;
     if (!(i[2] > 0.0)) return TSB_ERR_RANGE;
     if (!unit_u(u1, &u1) || !unit_u(u2, &u2) || !unit_u(u3, &u3))
         return TSB_ERR_RANGE;
@@ -197,18 +198,18 @@ TSB_FAST_INLINE tsb_status sample_body(const tsb_model *m, tsb_vec3 w_i, double 
      * tsb_eval()'s own. Where the density formed the facet geometry the
      * fast path has had its try (its conditions are the same): the careful
      * path at once. */
-    return l.p_spec > 0.0 ? tsb_eval_careful(m, w_i, *w_o, rho)
-                          : tsb_eval(m, w_i, *w_o, rho);
+    return l.p_spec > 0.0 ? tsb_eval_careful(m, *w_i, *w_o, rho)
+                          : tsb_eval(m, *w_i, *w_o, rho);
 }
 
 #ifdef TSB_DISPATCH
-TSB_FMA_FORM static tsb_status pdf_fma(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
-                                       double scale, double *pdf)
+TSB_FMA_FORM static tsb_status pdf_fma(const tsb_model *m, const tsb_vec3 *w_i,
+                                       const tsb_vec3 *w_o, double scale, double *pdf)
 {
     return pdf_body(m, w_i, w_o, scale, pdf);
 }
 
-TSB_FMA_FORM static tsb_status sample_fma(const tsb_model *m, tsb_vec3 w_i,
+TSB_FMA_FORM static tsb_status sample_fma(const tsb_model *m, const tsb_vec3 *w_i,
                                           double u1, double u2, double u3,
                                           tsb_vec3 *w_o, double *pdf,
                                           double rho[TSB_CHANNELS])
@@ -221,9 +222,9 @@ tsb_status tsb_sample_pdf_scaled(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,
                                  double scale, double *pdf)
 {
 #ifdef TSB_DISPATCH
-    if (TSB_HAS_FMA()) return pdf_fma(m, w_i, w_o, scale, pdf);
+    if (TSB_HAS_FMA()) return pdf_fma(m, &w_i, &w_o, scale, pdf);
 #endif
-    return pdf_body(m, w_i, w_o, scale, pdf);
+    return pdf_body(m, &w_i, &w_o, scale, pdf);
 }
 
 tsb_status tsb_pdf(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o, double *pdf)
@@ -236,7 +237,7 @@ tsb_status tsb_sample_dir(const tsb_model *m, tsb_vec3 w_i, double u1, double u2
                           double rho[TSB_CHANNELS])
 {
 #ifdef TSB_DISPATCH
-    if (TSB_HAS_FMA()) return sample_fma(m, w_i, u1, u2, u3, w_o, pdf, rho);
+    if (TSB_HAS_FMA()) return sample_fma(m, &w_i, u1, u2, u3, w_o, pdf, rho);
 #endif
-    return sample_body(m, w_i, u1, u2, u3, w_o, pdf, rho);
+    return sample_body(m, &w_i, u1, u2, u3, w_o, pdf, rho);
 }

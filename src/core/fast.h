@@ -338,9 +338,10 @@ TSB_FAST_INLINE double tsb_fast_fresnel(double c, double n, double k, double *er
     double t0 = nn + c2, nk = n * k, B = 2.0 * nk * nk;
     double P = sqrt(t0 * t0 + 2.0 * B) + fabs(t0);
     double sg = sqrt(P);
-    int pos = t0 >= 0.0;
-    double a = pos ? P * 0.70710678118654752440 : sqrt(B); /* a sg */
-    double b2 = pos ? B : 0.5 * P * P;                     /* (b sg)^2 */
+    /* selects on the comparisons themselves: an int of them made GCC 12
+     * pack and unpack masks, and the Fresnel loop ran 20% slower */
+    double a = t0 >= 0.0 ? P * 0.70710678118654752440 : sqrt(B); /* a sg */
+    double b2 = t0 >= 0.0 ? B : 0.5 * P * P;                     /* (b sg)^2 */
     double cs = c * sg, s2s = s2 * sg;
     double ap = a + cs, ap2 = ap * ap, am = a - cs;
     double x = nn * P + b2; /* (a^2 - c^2) P */
@@ -349,14 +350,13 @@ TSB_FAST_INLINE double tsb_fast_fresnel(double c, double n, double k, double *er
     double Ds = ap2 * (ap2 + b2);
     double u = a * c - s2s, v = a * c + s2s, bc2 = b2 * c2;
     double Np = u * u + bc2, Dp = v * v + bc2;
+    double e = c2 <= 8.0 * P ? 1.8e-14 : 1.0;
+    e = c2 <= P ? 4e-15 : e;
+    e = c2 <= 0.125 * P ? 2.25e-15 : e;
     /* P below 1e-30 (at a dielectric's critical angle P = 0) would take
      * the products times sg^6 toward underflow: the careful way */
-    int fine = P >= 1e-30;
-    *err = !fine             ? 1.0
-         : c2 <= 0.125 * P   ? 2.25e-15
-         : c2 <= P           ? 4e-15
-         : c2 <= 8.0 * P     ? 1.8e-14 : 1.0;
-    return fine ? Ns * (Dp + Np) / (2.0 * Ds * Dp) : 1.0;
+    *err = P >= 1e-30 ? e : 1.0;
+    return P >= 1e-30 ? Ns * (Dp + Np) / (2.0 * Ds * Dp) : 1.0;
 }
 
 /* The channels of the fast path: rho = rho_d + s F D q from cos psi', D q

@@ -89,11 +89,14 @@
 TSB_FAST_INLINE double tsb_fast_alpha(double y, double x)
 {
     const double t8 = 0.41421356237309503; /* tan(pi/8), rounded down */
-    int lo = y <= t8 * x, hi = t8 * y >= x;
-    double num = lo ? y : (hi ? -x : y - x);
-    double den = lo ? x : (hi ? y : y + x);
-    double base_hi = lo ? 0.0 : (hi ? 1.57079632679489655800e+00 : 7.85398163397448278999e-01);
-    double base_lo = lo ? 0.0 : (hi ? 6.12323399573676603587e-17 : 3.06161699786838301793e-17);
+    /* selects on the comparisons themselves (see tsb_fast_fresnel) */
+    double num = t8 * y >= x ? -x : y - x, den = t8 * y >= x ? y : y + x;
+    double base_hi = t8 * y >= x ? 1.57079632679489655800e+00 : 7.85398163397448278999e-01;
+    double base_lo = t8 * y >= x ? 6.12323399573676603587e-17 : 3.06161699786838301793e-17;
+    num = y <= t8 * x ? y : num;
+    den = y <= t8 * x ? x : den;
+    base_hi = y <= t8 * x ? 0.0 : base_hi;
+    base_lo = y <= t8 * x ? 0.0 : base_lo;
     double z = num / den, z2 = z * z, w = z2 * z2;
     double s1 = z2 * (3.33333333333329318027e-01 +
                 w * (1.42857142725034663711e-01 +

@@ -95,20 +95,6 @@ TSB_FAST_INLINE void geometry(const kconst *kc, const tsb_vec3 *wi,
  * below the horizon: rho 0). */
 TSB_FAST_INLINE void channels(const kconst *kc, int nb, kblock *b, double *rho)
 {
-    if (kc->fresnel && kc->src[1] == 1 && kc->src[2] == 2 && kc->fast_f[0] &&
-        kc->fast_f[1] && kc->fast_f[2] && !(kc->n[0] == 1.0 && kc->k[0] == 0.0) &&
-        !(kc->n[1] == 1.0 && kc->k[1] == 0.0) && !(kc->n[2] == 1.0 && kc->k[2] == 0.0)) {
-        /* three distinct indices (gold): one loop, 12% faster than three */
-        const double n0 = kc->n[0], n1 = kc->n[1], n2 = kc->n[2];
-        const double k0 = kc->k[0], k1 = kc->k[1], k2 = kc->k[2];
-        TSB_SIMD
-        for (int j = 0; j < nb; ++j) {
-            double c = b->cos_d[j];
-            b->F[0][j] = tsb_fast_fresnel(c, n0, k0, &b->err_F[0][j]);
-            b->F[1][j] = tsb_fast_fresnel(c, n1, k1, &b->err_F[1][j]);
-            b->F[2][j] = tsb_fast_fresnel(c, n2, k2, &b->err_F[2][j]);
-        }
-    } else
     for (int ch = 0; ch < TSB_CHANNELS; ++ch) {
         if (kc->src[ch] != ch) continue;
         double *F = b->F[ch], *ef = b->err_F[ch];

@@ -42,18 +42,14 @@
 
 /* The mixture for one model and w_i: probability of the facet lobe. */
 typedef struct lobes {
-    double p_spec;    /* in [0, 1]                                       */
-    double k2, T, KT; /* as lobe_model (sample.h)                         */
+    lobe_model m;  /* the model's part (sample.h)                         */
+    double p_spec; /* in [0, 1]                                           */
 } lobes;
 
 TSB_FAST_INLINE void lobes_of(const tsb_model *m, double cos_i, lobes *l)
 {
-    lobe_model lm;
-    lobe_model_of(m, &lm);
-    l->p_spec = lobe_weight(&lm, cos_i);
-    l->k2 = lm.k2;
-    l->T = lm.T;
-    l->KT = lm.KT;
+    lobe_model_of(m, &l->m);
+    l->p_spec = lobe_weight(&l->m, cos_i);
 }
 
 /* What the density computed of the pair, for rho (tsb_sample_dir): set
@@ -87,7 +83,7 @@ TSB_FAST_INLINE double mixture_pdf(const lobes *l, const double i[3],
         }
         if (ls > 0.0) {
             double alpha, D;
-            ps = facet_density(l->k2, l->KT, lxy, ls, fabs(s[2]), 1, &alpha, &D);
+            ps = facet_density(l->m.k2, l->m.KT, lxy, ls, fabs(s[2]), 1, &alpha, &D);
             if (g && i[2] > 1e-100 && o[2] > 1e-100 && ss > 0.01) {
                 g->ok = 1;
                 g->ss = ss;
@@ -109,12 +105,12 @@ TSB_FAST_INLINE int rho_of_geom(const tsb_model *m, const lobes *l,
                                 const pair_geom *g, double rho[TSB_CHANNELS])
 {
     if (!g->ok) return 0;
-    double t2 = l->k2 * g->alpha * g->alpha;
+    double t2 = l->m.k2 * g->alpha * g->alpha;
     int masking = (m->mat.effects & TSB_EFFECT_MASKING) != 0;
     double inv_ss;
     double q = tsb_fast_q(masking, i[2], o[2], g->sz, g->ss, &inv_ss);
     if (!(t2 < 600.0) || !(q < 1e290)) return 0;
-    double err = tsb_fast_err(l->k2, g->alpha, t2, g->ls * inv_ss);
+    double err = tsb_fast_err(l->m.k2, g->alpha, t2, g->ls * inv_ss);
     return tsb_fast_channels(m, 0.5 * g->ls, g->D * q, err, rho);
 }
 
@@ -123,7 +119,7 @@ TSB_FAST_INLINE void sample_facet(const lobes *l, const double i[3], double u2,
                                   double u3, double o[3])
 {
     double sa, ca, sp, cp;
-    sincos_half(facet_alpha(l->k2, l->T, u2, 1), &sa, &ca);
+    sincos_half(facet_alpha(l->m.k2, l->m.T, u2, 1), &sa, &ca);
     sincos_turn(u3, &sp, &cp);
     facet_dir(i[0], i[1], i[2], sa, ca, sp, cp, &o[0], &o[1], &o[2]);
 }

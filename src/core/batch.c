@@ -35,8 +35,10 @@
 
 #if defined(_OPENMP) || defined(TSB_OPENMP_SIMD)
 #define TSB_SIMD _Pragma("omp simd")
+#define TSB_SIMD_ALL _Pragma("omp simd reduction(&:all)")
 #else
 #define TSB_SIMD
+#define TSB_SIMD_ALL
 #endif
 
 #define BLOCK 128
@@ -92,8 +94,10 @@ TSB_FAST_INLINE void geometry(const kconst *kc, const tsb_vec3 *wi,
 /* The channels of the block's pairs from their geometry in b: F for each
  * distinct (n, k), then rho_d + s F D q of the three channels into rho (the
  * caller's layout), and b->ok[j] 1 where the fast path held (or the pair is
- * below the horizon: rho 0). */
-TSB_FAST_INLINE void channels(const kconst *kc, int nb, kblock *b, double *rho)
+ * below the horizon: rho 0). Returns 1 when it held for every pair, so
+ * that the caller looks for the others only in the few blocks that have
+ * them (the scan of b->ok was 8% of tsb_eval_n). */
+TSB_FAST_INLINE int channels(const kconst *kc, int nb, kblock *b, double *rho)
 {
     for (int ch = 0; ch < TSB_CHANNELS; ++ch) {
         if (kc->src[ch] != ch) continue;
@@ -123,7 +127,8 @@ TSB_FAST_INLINE void channels(const kconst *kc, int nb, kblock *b, double *rho)
     const double r0 = kc->diffuse ? kc->rho_d[0] : 0.0;
     const double r1 = kc->diffuse ? kc->rho_d[1] : 0.0;
     const double r2 = kc->diffuse ? kc->rho_d[2] : 0.0;
-    TSB_SIMD
+    long long all = 1;
+    TSB_SIMD_ALL
     for (int j = 0; j < nb; ++j) {
         double dq = b->dq[j], ed = b->err[j];
         double p0 = s0 * F0[j] * dq, v0 = r0 + p0, x0 = p0 * (ed + e0[j]);
@@ -134,18 +139,20 @@ TSB_FAST_INLINE void channels(const kconst *kc, int nb, kblock *b, double *rho)
                        (v1 <= 1e300) & (x1 <= TSB_FAST_TOL * v1) &
                        (v2 <= 1e300) & (x2 <= TSB_FAST_TOL * v2);
         b->ok[j] = ok | z;
+        all &= ok | z;
         rho[3 * j] = z ? 0.0 : v0;
         rho[3 * j + 1] = z ? 0.0 : v1;
         rho[3 * j + 2] = z ? 0.0 : v2;
     }
+    return all != 0;
 }
 
-TSB_FAST_INLINE void kernel_body(const kconst *kc, int nb, const tsb_vec3 *wi,
-                                 const tsb_vec3 *wo, kblock *b, double *rho)
+TSB_FAST_INLINE int kernel_body(const kconst *kc, int nb, const tsb_vec3 *wi,
+                                const tsb_vec3 *wo, kblock *b, double *rho)
 {
     TSB_SIMD
     for (int j = 0; j < nb; ++j) geometry(kc, wi, wo, b, j);
-    channels(kc, nb, b, rho);
+    return channels(kc, nb, b, rho);
 }
 
 /* The first loop of a block of samples: w_i normalized, its checks, and
@@ -230,7 +237,7 @@ TSB_FAST_INLINE void draw(int masking, const lobe_model *lm, const double *u,
     b->zero[j] = fine & below;
 }
 
-TSB_FAST_INLINE void sampler_body(const kconst *kc, const lobe_model *lm, int nb,
+TSB_FAST_INLINE int sampler_body(const kconst *kc, const lobe_model *lm, int nb,
                                   const tsb_vec3 *wi, const double *u,
                                   tsb_vec3 *wo, double *pdf, kblock *b,
                                   double *rho)
@@ -251,58 +258,58 @@ TSB_FAST_INLINE void sampler_body(const kconst *kc, const lobe_model *lm, int nb
     }
     TSB_SIMD
     for (int j = 0; j < nb; ++j) draw(masking, &l, u, wo, pdf, b, j);
-    channels(kc, nb, b, rho);
+    return channels(kc, nb, b, rho);
 }
 
 #ifdef TSB_DISPATCH
-__attribute__((target("avx512f,fma"))) static void
+__attribute__((target("avx512f,fma"))) static int
 kernel_avx512(const kconst *kc, int nb, const tsb_vec3 *wi, const tsb_vec3 *wo,
               kblock *b, double *rho)
 {
-    kernel_body(kc, nb, wi, wo, b, rho);
+    return kernel_body(kc, nb, wi, wo, b, rho);
 }
 
-__attribute__((target("avx2,fma"))) static void
+__attribute__((target("avx2,fma"))) static int
 kernel_avx2(const kconst *kc, int nb, const tsb_vec3 *wi, const tsb_vec3 *wo,
             kblock *b, double *rho)
 {
-    kernel_body(kc, nb, wi, wo, b, rho);
+    return kernel_body(kc, nb, wi, wo, b, rho);
 }
 #endif
 
-static void kernel_base(const kconst *kc, int nb, const tsb_vec3 *wi,
+static int kernel_base(const kconst *kc, int nb, const tsb_vec3 *wi,
                         const tsb_vec3 *wo, kblock *b, double *rho)
 {
-    kernel_body(kc, nb, wi, wo, b, rho);
+    return kernel_body(kc, nb, wi, wo, b, rho);
 }
 
 #ifdef TSB_DISPATCH
-__attribute__((target("avx512f,fma"))) static void
+__attribute__((target("avx512f,fma"))) static int
 sampler_avx512(const kconst *kc, const lobe_model *lm, int nb, const tsb_vec3 *wi,
                const double *u, tsb_vec3 *wo, double *pdf, kblock *b, double *rho)
 {
-    sampler_body(kc, lm, nb, wi, u, wo, pdf, b, rho);
+    return sampler_body(kc, lm, nb, wi, u, wo, pdf, b, rho);
 }
 
-__attribute__((target("avx2,fma"))) static void
+__attribute__((target("avx2,fma"))) static int
 sampler_avx2(const kconst *kc, const lobe_model *lm, int nb, const tsb_vec3 *wi,
              const double *u, tsb_vec3 *wo, double *pdf, kblock *b, double *rho)
 {
-    sampler_body(kc, lm, nb, wi, u, wo, pdf, b, rho);
+    return sampler_body(kc, lm, nb, wi, u, wo, pdf, b, rho);
 }
 #endif
 
-static void sampler_base(const kconst *kc, const lobe_model *lm, int nb,
+static int sampler_base(const kconst *kc, const lobe_model *lm, int nb,
                          const tsb_vec3 *wi, const double *u, tsb_vec3 *wo,
                          double *pdf, kblock *b, double *rho)
 {
-    sampler_body(kc, lm, nb, wi, u, wo, pdf, b, rho);
+    return sampler_body(kc, lm, nb, wi, u, wo, pdf, b, rho);
 }
 
-typedef void (*kernel_fn)(const kconst *, int, const tsb_vec3 *,
+typedef int (*kernel_fn)(const kconst *, int, const tsb_vec3 *,
                           const tsb_vec3 *, kblock *, double *);
 
-typedef void (*sampler_fn)(const kconst *, const lobe_model *, int,
+typedef int (*sampler_fn)(const kconst *, const lobe_model *, int,
                            const tsb_vec3 *, const double *, tsb_vec3 *,
                            double *, kblock *, double *);
 
@@ -361,7 +368,7 @@ tsb_status tsb_eval_n(const tsb_model *model, size_t n, const tsb_vec3 *w_i,
     kernel_fn kernel = kernels[form_pick()];
     for (size_t base = 0; base < n; base += BLOCK) {
         int nb = n - base < BLOCK ? (int)(n - base) : BLOCK;
-        kernel(&kc, nb, w_i + base, w_o + base, &b, rho + 3 * base);
+        if (kernel(&kc, nb, w_i + base, w_o + base, &b, rho + 3 * base)) continue;
         for (int j = 0; j < nb; ++j) {
             if (b.ok[j]) continue;
             size_t p = base + (size_t)j;
@@ -393,9 +400,9 @@ tsb_status tsb_sample_dir_n(const tsb_model *model, size_t n, const tsb_vec3 *w_
     }
     for (size_t base = 0; base < n; base += BLOCK) {
         int nb = n - base < BLOCK ? (int)(n - base) : BLOCK;
-        if (vector)
-            sampler(&kc, &lm, nb, w_i + base, u + 3 * base, w_o + base, pdf + base,
-                    &b, rho + 3 * base);
+        if (vector && sampler(&kc, &lm, nb, w_i + base, u + 3 * base, w_o + base,
+                              pdf + base, &b, rho + 3 * base))
+            continue;
         for (int j = 0; j < nb; ++j) {
             if (vector && b.ok[j]) continue;
             size_t p = base + (size_t)j;

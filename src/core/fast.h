@@ -74,8 +74,8 @@
  *     y <= x tan(pi/8):       alpha = atan(y / x)
  *     y >= x / tan(pi/8):     alpha = pi/2 + atan(-x / y)
  *     else:                   alpha = pi/4 + atan((y - x) / (y + x))
- * (pi/4, pi/2 as high and low parts), and atan(z) = z - z (s1 + s2) there
- * is fdlibm's polynomial (s_atan.c), good to 1 ulp for |z| < 7/16:
+ * (pi/4, pi/2 as high and low parts), and atan(z) there is fdlibm's
+ * polynomial (s_atan.c), good to 1 ulp for |z| < 7/16:
  *   ====================================================
  *   Copyright (C) 1993 by Sun Microsystems, Inc. All rights reserved.
  *
@@ -97,19 +97,21 @@ TSB_FAST_INLINE double tsb_fast_alpha(double y, double x)
     den = y <= t8 * x ? x : den;
     base_hi = y <= t8 * x ? 0.0 : base_hi;
     base_lo = y <= t8 * x ? 0.0 : base_lo;
-    double z = num / den, z2 = z * z, w = z2 * z2;
-    double s1 = z2 * (3.33333333333329318027e-01 +
-                w * (1.42857142725034663711e-01 +
-                w * (9.09088713343650656196e-02 +
-                w * (6.66107313738753120669e-02 +
-                w * (4.97687799461593236017e-02 +
-                w * 1.62858201153657823623e-02)))));
-    double s2 = w * (-1.99999999998764832476e-01 +
-                w * (-1.11111104054623557880e-01 +
-                w * (-7.69187620504482999495e-02 +
-                w * (-5.83357013379057348645e-02 +
-                w * -3.65315727442169155270e-02))));
-    return base_hi + (base_lo + (z - z * (s1 + s2)));
+    /* fdlibm's polynomial, z - z w P(w) with w = z^2 and P of degree 10,
+     * by Estrin's scheme (pairs, then w^2, w^4, w^8) instead of fdlibm's
+     * two Horner chains. tsb_eval, one pair at a time, waits on its chain
+     * of operations: this made it 5-7% faster, and left tsb_eval_n where
+     * it was (+-2%; A/B in one process). */
+    double z = num / den, w = z * z, w2 = w * w, w4 = w2 * w2, w8 = w4 * w4;
+    double p01 = 3.33333333333329318027e-01 + w * -1.99999999998764832476e-01;
+    double p23 = 1.42857142725034663711e-01 + w * -1.11111104054623557880e-01;
+    double p45 = 9.09088713343650656196e-02 + w * -7.69187620504482999495e-02;
+    double p67 = 6.66107313738753120669e-02 + w * -5.83357013379057348645e-02;
+    double p89 = 4.97687799461593236017e-02 + w * -3.65315727442169155270e-02;
+    double q03 = p01 + w2 * p23, q47 = p45 + w2 * p67;
+    double q8a = p89 + w2 * 1.62858201153657823623e-02;
+    double P = (q03 + w4 * q47) + w8 * q8a;
+    return base_hi + (base_lo + (z - (z * w) * P));
 }
 
 /* exp(-t) for 0 <= t <= 708, within 2 ulp of libm's exp (test_batch
@@ -121,7 +123,8 @@ TSB_FAST_INLINE double tsb_fast_alpha(double y, double x)
  * bits of the sum, and 2^-j is those bits moved to the exponent field: no
  * conversion of a double to an integer, which AVX2 has no vector form of.
  * j <= 1022, so 2^-j stays normal. libmvec's vector exp took a sixth of
- * tsb_eval_n, and inline the values of the batch loop stay in registers. */
+ * tsb_eval_n, and inline the values of the batch loop stay in registers.
+ * The polynomial by Estrin's scheme, below. */
 TSB_FAST_INLINE double tsb_fast_exp(double t)
 {
     const double shift = 0x1.8p52, inv_ln2 = 1.4426950408889634074;
@@ -134,20 +137,20 @@ TSB_FAST_INLINE double tsb_fast_exp(double t)
     /* j ln2_hi is exact, and -t - j ln2_hi too (Sterbenz: the two are
      * within a factor 2 for j != 0) */
     double r = (-t - jd * ln2_hi) - jd * ln2_lo;
-    double p = 1.0 / 6227020800.0; /* 1/13! */
-    p = p * r + 1.0 / 479001600.0;
-    p = p * r + 1.0 / 39916800.0;
-    p = p * r + 1.0 / 3628800.0;
-    p = p * r + 1.0 / 362880.0;
-    p = p * r + 1.0 / 40320.0;
-    p = p * r + 1.0 / 5040.0;
-    p = p * r + 1.0 / 720.0;
-    p = p * r + 1.0 / 120.0;
-    p = p * r + 1.0 / 24.0;
-    p = p * r + 1.0 / 6.0;
-    p = p * r + 0.5;
-    p = p * r + 1.0;
-    p = p * r + 1.0;
+    /* Estrin's scheme for the terms from r^2 / 2! on, 1 + (r + r^2 E)
+     * with E = (c2 + r^2 c4) + r^4 ((c6 + r^2 c8) + r^4 (c10 + r^2 c12)),
+     * c_i = 1 / i! + r / (i + 1)!, and 1 and r added last, where their
+     * roundings are small (1 ulp seen, against Horner's 2): a chain of 7
+     * steps instead of Horner's 13, and tsb_eval_n 1-2% faster (A/B in
+     * one process). */
+    double r2 = r * r, r4 = r2 * r2;
+    double c2 = 0.5 + r * (1.0 / 6.0), c4 = 1.0 / 24.0 + r * (1.0 / 120.0);
+    double c6 = 1.0 / 720.0 + r * (1.0 / 5040.0);
+    double c8 = 1.0 / 40320.0 + r * (1.0 / 362880.0);
+    double c10 = 1.0 / 3628800.0 + r * (1.0 / 39916800.0);
+    double c12 = 1.0 / 479001600.0 + r * (1.0 / 6227020800.0); /* 1/13! */
+    double E = (c2 + r2 * c4) + r4 * ((c6 + r2 * c8) + r4 * (c10 + r2 * c12));
+    double p = 1.0 + (r + r2 * E);
     sbits = (jbits + 1023ull) << 52; /* the low bits of jbits: -j */
     double scale;
     memcpy(&scale, &sbits, sizeof scale);

@@ -141,3 +141,15 @@ add_executable(batch_speed bench/batch_speed.c)
 target_compile_options(batch_speed PRIVATE ${TSB_WARNINGS})
 target_compile_definitions(batch_speed PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(batch_speed PRIVATE tsbrdf_internal m)
+
+# ab_speed: two builds of the library side by side in one process, by
+# dlopen (a program, not a test; docs/performance.md). The test runs it on
+# a few pairs with this build as both A and B, so that it keeps working.
+add_executable(ab_speed bench/ab_speed.c)
+target_compile_options(ab_speed PRIVATE ${TSB_WARNINGS})
+target_compile_definitions(ab_speed PRIVATE _POSIX_C_SOURCE=200809L)
+target_include_directories(ab_speed PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(ab_speed PRIVATE ${CMAKE_DL_LIBS} m)
+add_test(NAME ab_speed_runs
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bench/ab_speed_check.sh
+    $<TARGET_FILE:ab_speed> $<TARGET_FILE:tsbrdf>)

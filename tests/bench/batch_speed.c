@@ -12,58 +12,18 @@
 #include <tsbrdf.h>
 #include "core.h" /* tsb_eval_careful */
 
-#include <math.h>
-#include <stdint.h>
+#include "bench_pairs.h"
+
 #include <stdio.h>
-#include <stdlib.h>
-#include <time.h>
-
-static uint64_t rng_s = 7;
-static double unit(void)
-{
-    uint64_t z = (rng_s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return (double)((z ^ (z >> 31)) >> 11) * (1.0 / 9007199254740992.0);
-}
-
-static tsb_vec3 dir(void)
-{
-    double z = unit(), ph = 6.283185307179586 * unit(), s = sqrt(1.0 - z * z);
-    tsb_vec3 v = { s * cos(ph), s * sin(ph), z };
-    return v;
-}
 
 /* tsb_sample_dir_n's outputs */
 static tsb_vec3 *sampled;
 static double *pdfs;
 
-typedef struct { double wall, cpu; } stamp;
-static stamp now(void)
-{
-    struct timespec a, b;
-    clock_gettime(CLOCK_MONOTONIC, &a);
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
-    stamp s = { a.tv_sec + 1e-9 * a.tv_nsec, b.tv_sec + 1e-9 * b.tv_nsec };
-    return s;
-}
-
 #define ROUNDS_MAX 99
 #define WHATS 5
 #define ROWS (2 * WHATS) /* what x material */
 static const char *whats[WHATS] = { "careful", "eval", "eval_n", "sample", "sample_n" };
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static double median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof *v, cmp);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 /* One timed run of row `what` for model m: millions per second of wall
  * and of CPU time into *wall, *cpu; the checksum into *sink. */

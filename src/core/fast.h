@@ -249,10 +249,11 @@ TSB_FAST_INLINE double tsb_fast_err(double k2, double alpha, double t2, double i
  * one pair at a time (tsb_eval), where branches and calls are cheap and
  * the latency of one long chain of operations is what counts: it
  * normalizes a vector with |l^2 - 1| < 1e-8 by tsb_fast_inv_len instead of
- * two square roots and a division, and takes libm's exp (1 ulp,
- * a table) for tsb_fast_exp's polynomial. The batch loops pass 0 (there
- * the square roots are not what limits the loop, a per-block length check
- * cost more than it saved, and a call would keep the loop scalar).
+ * two square roots and a division. The batch loops pass 0 (there the
+ * square roots are not what limits the loop: a per-block length check,
+ * and later the Newton step for blocks found unit, gained nothing). Both
+ * take tsb_fast_exp: since its Estrin form, tsb_eval is 3-4% faster with
+ * it than with libm's exp (a call and a table; A/B in one process).
  * Returns 1 when the
  * fast path holds for the pair: both lengths in [1e-100, 1e100], both
  * directions above 1e-100 (in z of the unit vector), |w_i + w_o|^2 > 0.01
@@ -294,7 +295,7 @@ TSB_FAST_INLINE int tsb_fast_pair(double k2, int masking, int single, double ix,
     double alpha = tsb_fast_alpha(sqrt(sxy2), sz);
     double t2 = k2 * alpha * alpha;
     good = good & (t2 < 600.0) & (q < 1e290);
-    *dq = (single ? exp(-t2) : tsb_fast_exp(t2)) * q;
+    *dq = tsb_fast_exp(t2) * q;
     *err = tsb_fast_err(k2, alpha, t2, ls * inv_ss); /* 1 / |s| = |s| / |s|^2 */
     return good;
 }

@@ -253,7 +253,8 @@ TSB_FAST_INLINE double tsb_fast_err(double k2, double alpha, double t2, double i
  * square roots are not what limits the loop: a per-block length check,
  * and later the Newton step for blocks found unit, gained nothing). Both
  * take tsb_fast_exp: since its Estrin form, tsb_eval is 3-4% faster with
- * it than with libm's exp (a call and a table; A/B in one process).
+ * it than with libm's exp, a call and a table (2.6% paper-al, 4.4% gold,
+ * A/B in one process).
  * Returns 1 when the
  * fast path holds for the pair: both lengths in [1e-100, 1e100], both
  * directions above 1e-100 (in z of the unit vector), |w_i + w_o|^2 > 0.01

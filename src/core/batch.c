@@ -238,9 +238,9 @@ TSB_FAST_INLINE void draw(int masking, const lobe_model *lm, const double *u,
 }
 
 TSB_FAST_INLINE int sampler_body(const kconst *kc, const lobe_model *lm, int nb,
-                                  const tsb_vec3 *wi, const double *u,
-                                  tsb_vec3 *wo, double *pdf, kblock *b,
-                                  double *rho)
+                                 const tsb_vec3 *wi, const double *u,
+                                 tsb_vec3 *wo, double *pdf, kblock *b,
+                                 double *rho)
 {
     /* copies, so that the loop's stores cannot be taken to change them */
     const lobe_model l = *lm;
@@ -278,7 +278,7 @@ kernel_avx2(const kconst *kc, int nb, const tsb_vec3 *wi, const tsb_vec3 *wo,
 #endif
 
 static int kernel_base(const kconst *kc, int nb, const tsb_vec3 *wi,
-                        const tsb_vec3 *wo, kblock *b, double *rho)
+                       const tsb_vec3 *wo, kblock *b, double *rho)
 {
     return kernel_body(kc, nb, wi, wo, b, rho);
 }
@@ -300,18 +300,18 @@ sampler_avx2(const kconst *kc, const lobe_model *lm, int nb, const tsb_vec3 *wi,
 #endif
 
 static int sampler_base(const kconst *kc, const lobe_model *lm, int nb,
-                         const tsb_vec3 *wi, const double *u, tsb_vec3 *wo,
-                         double *pdf, kblock *b, double *rho)
+                        const tsb_vec3 *wi, const double *u, tsb_vec3 *wo,
+                        double *pdf, kblock *b, double *rho)
 {
     return sampler_body(kc, lm, nb, wi, u, wo, pdf, b, rho);
 }
 
 typedef int (*kernel_fn)(const kconst *, int, const tsb_vec3 *,
-                          const tsb_vec3 *, kblock *, double *);
+                         const tsb_vec3 *, kblock *, double *);
 
 typedef int (*sampler_fn)(const kconst *, const lobe_model *, int,
-                           const tsb_vec3 *, const double *, tsb_vec3 *,
-                           double *, kblock *, double *);
+                          const tsb_vec3 *, const double *, tsb_vec3 *,
+                          double *, kblock *, double *);
 
 /* The forms, by form_pick(). */
 #ifdef TSB_DISPATCH

@@ -76,19 +76,23 @@ typedef struct TSB_ALIGN64 kblock {
     double p_spec[BLOCK];      /* and its lobe weight                   */
 } kblock;
 
-/* Pair j of the block: its geometry and D q into b. */
-TSB_FAST_INLINE void geometry(const kconst *kc, const tsb_vec3 *wi,
-                              const tsb_vec3 *wo, kblock *b, int j)
+/* Pair j of the block: its geometry and D q into b, the lengths taken as
+ * form says (fast.h's TSB_FAST_UNIT or TSB_FAST_ANY). Returns 1 when both
+ * vectors are unit to 1e-8 (what TSB_FAST_UNIT needs). */
+TSB_FAST_INLINE long long geometry(const kconst *kc, int form, const tsb_vec3 *wi,
+                                   const tsb_vec3 *wo, kblock *b, int j)
 {
-    double cos_d, dq, err;
+    double cos_d, dq, err, ix = wi[j].x, iy = wi[j].y, iz = wi[j].z;
+    double ox = wo[j].x, oy = wo[j].y, oz = wo[j].z;
     int below;
-    int good = tsb_fast_pair(kc->k2, kc->masking, 0, wi[j].x, wi[j].y, wi[j].z,
-                             wo[j].x, wo[j].y, wo[j].z, &cos_d, &dq, &err, &below);
+    int good = tsb_fast_pair(kc->k2, kc->masking, form, ix, iy, iz, ox, oy, oz,
+                             &cos_d, &dq, &err, &below);
     b->cos_d[j] = good ? cos_d : 1.0;
     b->dq[j] = good ? dq : 0.0;
     b->err[j] = err;
     b->ok[j] = good;
     b->zero[j] = below;
+    return tsb_fast_unit_pair(ix * ix + iy * iy + iz * iz, ox * ox + oy * oy + oz * oz);
 }
 
 /* The channels of the block's pairs from their geometry in b: F for each
@@ -150,8 +154,15 @@ TSB_FAST_INLINE int channels(const kconst *kc, int nb, kblock *b, double *rho)
 TSB_FAST_INLINE int kernel_body(const kconst *kc, int nb, const tsb_vec3 *wi,
                                 const tsb_vec3 *wo, kblock *b, double *rho)
 {
-    TSB_SIMD
-    for (int j = 0; j < nb; ++j) geometry(kc, wi, wo, b, j);
+    /* unit vectors (a renderer's) without square roots; a block with any
+     * other length again with them */
+    long long all = 1;
+    TSB_SIMD_ALL
+    for (int j = 0; j < nb; ++j) all &= geometry(kc, TSB_FAST_UNIT, wi, wo, b, j);
+    if (!all) {
+        TSB_SIMD
+        for (int j = 0; j < nb; ++j) geometry(kc, TSB_FAST_ANY, wi, wo, b, j);
+    }
     return channels(kc, nb, b, rho);
 }
 

@@ -245,17 +245,31 @@ TSB_FAST_INLINE double tsb_fast_err(double k2, double alpha, double t2, double i
     return 2e-15 + 1e-15 * inv_ls + 1e-15 * t2 + 1.6e-15 * k2 * alpha * inv_ls;
 }
 
-/* The pair's geometry and D q. k2 = (c per radian)^2. single = 1 is for
- * one pair at a time (tsb_eval), where branches and calls are cheap and
- * the latency of one long chain of operations is what counts: it
- * normalizes a vector with |l^2 - 1| < 1e-8 by tsb_fast_inv_len instead of
- * two square roots and a division. The batch loops pass 0 (there the
- * square roots are not what limits the loop: a per-block length check,
- * and later the Newton step for blocks found unit, gained nothing). Both
- * take tsb_fast_exp: since its Estrin form, tsb_eval is 3-4% faster with
- * it than with libm's exp, a call and a table (2.6% paper-al, 4.4% gold,
- * A/B in one process).
- * Returns 1 when the
+/* How tsb_fast_pair() takes the lengths of w_i and w_o, and exp:
+ *   TSB_FAST_ONE   one pair at a time (tsb_eval), where branches and calls
+ *                  are cheap and the latency of one long chain of
+ *                  operations is what counts: a vector with |l^2 - 1| <
+ *                  1e-8 by tsb_fast_inv_len instead of two square roots
+ *                  and a division;
+ *   TSB_FAST_UNIT  the batch loop, for a block whose vectors the caller
+ *                  found all unit to 1e-8: tsb_fast_inv_len, no branch;
+ *   TSB_FAST_ANY   the batch loop, for any other block: square roots and a
+ *                  division.
+ * In the loops, three of the pair's seven divisions and square roots are
+ * the lengths; a call would keep the loop scalar. All three take
+ * tsb_fast_exp: since its Estrin form, tsb_eval is 3-4% faster with it
+ * than with libm's exp, a call and a table (2.6% paper-al, 4.4% gold, A/B
+ * in one process). */
+enum { TSB_FAST_ONE, TSB_FAST_UNIT, TSB_FAST_ANY };
+
+/* 1 when both squared lengths are within 1e-8 of 1 (TSB_FAST_UNIT). */
+TSB_FAST_INLINE int tsb_fast_unit_pair(double li2, double lo2)
+{
+    return (fabs(li2 - 1.0) < 1e-8) & (fabs(lo2 - 1.0) < 1e-8);
+}
+
+/* The pair's geometry and D q. k2 = (c per radian)^2, form one of the
+ * three above. Returns 1 when the
  * fast path holds for the pair: both lengths in [1e-100, 1e100], both
  * directions above 1e-100 (in z of the unit vector), |w_i + w_o|^2 > 0.01
  * (near w_i = -w_o the last bits of the unit vectors become relative
@@ -264,7 +278,7 @@ TSB_FAST_INLINE double tsb_fast_err(double k2, double alpha, double t2, double i
  * relative difference of D q from the careful path (tsb_fast_fresnel
  * bounds F's). Else *below = 1 when a direction is clearly below the
  * horizon (rho = 0 without more work). */
-TSB_FAST_INLINE int tsb_fast_pair(double k2, int masking, int single, double ix,
+TSB_FAST_INLINE int tsb_fast_pair(double k2, int masking, int form, double ix,
                                   double iy, double iz, double ox, double oy,
                                   double oz, double *cos_d, double *dq,
                                   double *err, int *below)
@@ -275,7 +289,8 @@ TSB_FAST_INLINE int tsb_fast_pair(double k2, int masking, int single, double ix,
     /* & not &&: no branches, so that the batch loop vectorizes */
     int good = (li2 > 1e-200) & (li2 < 1e200) & (lo2 > 1e-200) & (lo2 < 1e200);
     double ri, ro;
-    if (single && fabs(li2 - 1.0) < 1e-8 && fabs(lo2 - 1.0) < 1e-8) {
+    if (form == TSB_FAST_UNIT ||
+        (form == TSB_FAST_ONE && tsb_fast_unit_pair(li2, lo2))) {
         ri = tsb_fast_inv_len(li2);
         ro = tsb_fast_inv_len(lo2);
     } else {

@@ -245,7 +245,7 @@ TSB_FAST_INLINE int eval_fast(const tsb_model *m, double ix, double iy, double i
     double kr = m->mat.c / TSB_DEG, cos_d, dq, err;
     int below;
     if (!tsb_fast_pair(kr * kr, (m->mat.effects & TSB_EFFECT_MASKING) != 0,
-                       1, ix, iy, iz, ox, oy, oz, &cos_d, &dq, &err, &below)) {
+                       TSB_FAST_ONE, ix, iy, iz, ox, oy, oz, &cos_d, &dq, &err, &below)) {
         if (!below) return 0;
         rho[0] = rho[1] = rho[2] = 0.0;
         return 1;

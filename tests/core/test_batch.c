@@ -107,17 +107,24 @@ static void random_pairs(void **state)
     tsb_model m;
     model_of(&m, "paper-al", -1.0, TSB_EFFECTS_ALL);
     printf("10^6 random pairs: worst %.3g\n", compare(&m, big, wi, wo));
-    /* unit vectors, which tsb_eval normalizes by a Newton step, and
-     * lengths about the edge of that (|l^2 - 1| near 1e-8) */
-    const double edge[4] = { 1.0, 1.0 + 0.99e-8, 1.0 - 1.01e-8, 1.0 + 5e-9 };
-    for (size_t j = 0; j < big; ++j) {
-        double li = sqrt(wi[j].x * wi[j].x + wi[j].y * wi[j].y + wi[j].z * wi[j].z);
-        double lo = sqrt(wo[j].x * wo[j].x + wo[j].y * wo[j].y + wo[j].z * wo[j].z);
-        double a = sqrt(edge[j % 4]) / li, b = sqrt(edge[(j / 4) % 4]) / lo;
-        wi[j].x *= a; wi[j].y *= a; wi[j].z *= a;
-        wo[j].x *= b; wo[j].y *= b; wo[j].z *= b;
+    /* unit vectors, which tsb_eval and the batch's blocks of unit vectors
+     * normalize by a Newton step: lengths inside the edge of that (|l^2 -
+     * 1| < 1e-8, so that every block takes the step), then about the edge
+     * (so that every block has some outside, and takes square roots) */
+    const double edges[2][4] = { { 1.0, 1.0 + 0.99e-8, 1.0 - 0.99e-8, 1.0 + 5e-9 },
+                                 { 1.0, 1.0 + 0.99e-8, 1.0 - 1.01e-8, 1.0 + 5e-9 } };
+    for (int pass = 0; pass < 2; ++pass) {
+        const double *edge = edges[pass];
+        for (size_t j = 0; j < big; ++j) {
+            double li = sqrt(wi[j].x * wi[j].x + wi[j].y * wi[j].y + wi[j].z * wi[j].z);
+            double lo = sqrt(wo[j].x * wo[j].x + wo[j].y * wo[j].y + wo[j].z * wo[j].z);
+            double a = sqrt(edge[j % 4]) / li, b = sqrt(edge[(j / 4) % 4]) / lo;
+            wi[j].x *= a; wi[j].y *= a; wi[j].z *= a;
+            wo[j].x *= b; wo[j].y *= b; wo[j].z *= b;
+        }
+        printf("10^6 %s-length pairs: worst %.3g\n", pass ? "edge" : "near-unit",
+               compare(&m, big, wi, wo));
     }
-    printf("10^6 unit and edge-length pairs: worst %.3g\n", compare(&m, big, wi, wo));
     /* every preset, a sharp and a broad lobe, every effects setting */
     double worst = 0.0;
     for (size_t k = 0; model_at(k, &m); ++k)

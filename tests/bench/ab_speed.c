@@ -89,25 +89,28 @@ static double run(const lib *L, int what, int mi, size_t n, const tsb_vec3 *wi,
 {
     const tsb_model *m = &L->model[mi];
     double sum = 0.0;
-    stamp t0 = now();
+    stamp t0 = now(), t1;
     if (what == 0) {
         for (size_t j = 0; j < n; ++j) {
             L->eval(m, wi[j], wo[j], rho + 3 * j);
             sum += rho[3 * j];
         }
+        t1 = now();
     } else if (what == 1) {
         L->eval_n(m, n, wi, wo, rho);
+        t1 = now(); /* the checksum after the call is not its time */
         for (size_t j = 0; j < n; ++j) sum += rho[3 * j];
     } else if (what == 2) {
         for (size_t j = 0; j < n; ++j) {
             L->sample(m, wi[j], u[3 * j], u[3 * j + 1], u[3 * j + 2], o, pdf, rho);
             sum += rho[0] * o->z / *pdf;
         }
+        t1 = now();
     } else {
         L->sample_n(m, n, wi, u, o, pdf, rho);
+        t1 = now();
         for (size_t j = 0; j < n; ++j) sum += rho[3 * j] * o[j].z / pdf[j];
     }
-    stamp t1 = now();
     *sink = sum;
     return n / (t1.cpu - t0.cpu) * 1e-6;
 }

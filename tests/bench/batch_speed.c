@@ -32,7 +32,7 @@ static void run(int what, const tsb_model *m, size_t n, const tsb_vec3 *wi,
                 double *cpu, double *sink)
 {
     double sum = 0.0;
-    stamp t0 = now();
+    stamp t0 = now(), t1;
     if (what == 0 || what == 1) {
         for (size_t j = 0; j < n; ++j) {
             if (what == 0)
@@ -41,8 +41,10 @@ static void run(int what, const tsb_model *m, size_t n, const tsb_vec3 *wi,
                 tsb_eval(m, wi[j], wo[j], rho + 3 * j);
             sum += rho[3 * j];
         }
+        t1 = now();
     } else if (what == 2) {
         tsb_eval_n(m, n, wi, wo, rho);
+        t1 = now(); /* the checksum after the call is not its time */
         for (size_t j = 0; j < n; ++j) sum += rho[3 * j];
     } else if (what == 3) {
         for (size_t j = 0; j < n; ++j) {
@@ -51,11 +53,12 @@ static void run(int what, const tsb_model *m, size_t n, const tsb_vec3 *wi,
             tsb_sample_dir(m, wi[j], u[j][0], u[j][1], u[j][2], &o, &pdf, r);
             sum += r[0] * o.z / pdf;
         }
+        t1 = now();
     } else {
         tsb_sample_dir_n(m, n, wi, &u[0][0], sampled, pdfs, rho);
+        t1 = now();
         for (size_t j = 0; j < n; ++j) sum += rho[3 * j] * sampled[j].z / pdfs[j];
     }
-    stamp t1 = now();
     *wall = n / (t1.wall - t0.wall) * 1e-6;
     *cpu = n / (t1.cpu - t0.cpu) * 1e-6;
     *sink = sum;

@@ -74,6 +74,8 @@ typedef struct TSB_ALIGN64 kblock {
     long long zero[BLOCK];     /* 1: below the horizon, rho = 0         */
     double i[3][BLOCK];        /* the sampler's unit w_i                */
     double p_spec[BLOCK];      /* and its lobe weight                   */
+    long long unit;            /* the last block's vectors were all unit
+                                  to 1e-8: try TSB_FAST_UNIT (kernel_body) */
 } kblock;
 
 /* Pair j of the block: its geometry and D q into b, the lengths taken as
@@ -155,14 +157,21 @@ TSB_FAST_INLINE int kernel_body(const kconst *kc, int nb, const tsb_vec3 *wi,
                                 const tsb_vec3 *wo, kblock *b, double *rho)
 {
     /* unit vectors (a renderer's) without square roots; a block with any
-     * other length again with them */
+     * other length again with them. Whether the last block was all unit
+     * decides how the next one starts, so that a caller whose vectors are
+     * not unit does not pay for the geometry twice (it had cost such a
+     * caller a third of tsb_eval_n's speed). */
     long long all = 1;
-    TSB_SIMD_ALL
-    for (int j = 0; j < nb; ++j) all &= geometry(kc, TSB_FAST_UNIT, wi, wo, b, j);
-    if (!all) {
-        TSB_SIMD
-        for (int j = 0; j < nb; ++j) geometry(kc, TSB_FAST_ANY, wi, wo, b, j);
+    if (b->unit) {
+        TSB_SIMD_ALL
+        for (int j = 0; j < nb; ++j) all &= geometry(kc, TSB_FAST_UNIT, wi, wo, b, j);
     }
+    if (!b->unit || !all) {
+        all = 1;
+        TSB_SIMD_ALL
+        for (int j = 0; j < nb; ++j) all &= geometry(kc, TSB_FAST_ANY, wi, wo, b, j);
+    }
+    b->unit = all;
     return channels(kc, nb, b, rho);
 }
 
@@ -377,6 +386,7 @@ tsb_status tsb_eval_n(const tsb_model *model, size_t n, const tsb_vec3 *w_i,
     kconst_of(model, &kc);
     kblock b;
     kernel_fn kernel = kernels[form_pick()];
+    b.unit = 1;
     for (size_t base = 0; base < n; base += BLOCK) {
         int nb = n - base < BLOCK ? (int)(n - base) : BLOCK;
         if (kernel(&kc, nb, w_i + base, w_o + base, &b, rho + 3 * base)) continue;

@@ -125,6 +125,17 @@ static void random_pairs(void **state)
         printf("10^6 %s-length pairs: worst %.3g\n", pass ? "edge" : "near-unit",
                compare(&m, big, wi, wo));
     }
+    /* runs of blocks of unit vectors between blocks of long ones (tsb_eval_n
+     * starts a block as the one before it went): every change of way */
+    for (size_t j = 0; j < big; ++j) {
+        double li = sqrt(wi[j].x * wi[j].x + wi[j].y * wi[j].y + wi[j].z * wi[j].z);
+        double lo = sqrt(wo[j].x * wo[j].x + wo[j].y * wo[j].y + wo[j].z * wo[j].z);
+        double a = (j / 128) % 3 == 1 ? 1.5 / li : 1.0 / li, b = 1.0 / lo;
+        wi[j].x *= a; wi[j].y *= a; wi[j].z *= a;
+        wo[j].x *= b; wo[j].y *= b; wo[j].z *= b;
+    }
+    printf("10^6 pairs, unit and long in runs of blocks: worst %.3g\n",
+           compare(&m, big, wi, wo));
     /* every preset, a sharp and a broad lobe, every effects setting */
     double worst = 0.0;
     for (size_t k = 0; model_at(k, &m); ++k)

@@ -186,7 +186,7 @@ TSB_FAST_INLINE void incoming(const lobe_model *lm, int both, int fres,
     /* unit to 1e-8 (tsb_fast_unit's Newton step); other lengths the
      * one-pair way, whose division by the length the pdf's last bits
      * follow */
-    long long fine = fabs(li2 - 1.0) < 1e-8;
+    long long fine = tsb_fast_near_unit(li2);
     double ri = tsb_fast_inv_len(li2);
     iz *= ri;
     b->i[0][j] = ix * ri;
@@ -221,7 +221,7 @@ TSB_FAST_INLINE void draw(int masking, const lobe_model *lm, const double *u,
     double ox = u1 < p_spec ? fx : cx, oy = u1 < p_spec ? fy : cy;
     double oz = u1 < p_spec ? fz : cz;
     double lo2 = ox * ox + oy * oy + oz * oz;
-    fine &= fabs(lo2 - 1.0) < 1e-8; /* tsb_fast_unit's Newton step */
+    fine &= tsb_fast_near_unit(lo2); /* tsb_fast_unit's Newton step */
     double ro = tsb_fast_inv_len(lo2);
     ox *= ro;
     oy *= ro;

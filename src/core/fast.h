@@ -206,13 +206,20 @@ TSB_FAST_INLINE double tsb_fast_inv_len(double l2)
     return 1.5 - 0.5 * l2;
 }
 
+/* 1 when a squared length l2 is within 1e-8 of 1: where tsb_fast_inv_len
+ * holds. */
+TSB_FAST_INLINE int tsb_fast_near_unit(double l2)
+{
+    return fabs(l2 - 1.0) < 1e-8;
+}
+
 /* out = v / |v|, 1, or 0 for a zero or non-finite v, as tsb_unit_vector
  * (core.h), which it calls unless |v|^2 is within 1e-8 of 1: the sampler's
  * normalizer, whose vectors are unit but for their last bits. */
 TSB_FAST_INLINE int tsb_fast_unit(tsb_vec3 v, double out[3])
 {
     double l2 = v.x * v.x + v.y * v.y + v.z * v.z;
-    if (!(fabs(l2 - 1.0) < 1e-8)) return tsb_unit_vector(v, out);
+    if (!tsb_fast_near_unit(l2)) return tsb_unit_vector(v, out);
     double r = tsb_fast_inv_len(l2);
     out[0] = v.x * r;
     out[1] = v.y * r;
@@ -265,7 +272,7 @@ enum { TSB_FAST_ONE, TSB_FAST_UNIT, TSB_FAST_ANY };
 /* 1 when both squared lengths are within 1e-8 of 1 (TSB_FAST_UNIT). */
 TSB_FAST_INLINE int tsb_fast_unit_pair(double li2, double lo2)
 {
-    return (fabs(li2 - 1.0) < 1e-8) & (fabs(lo2 - 1.0) < 1e-8);
+    return tsb_fast_near_unit(li2) & tsb_fast_near_unit(lo2);
 }
 
 /* The pair's geometry and D q. k2 = (c per radian)^2, form one of the

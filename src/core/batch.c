@@ -3,7 +3,8 @@
  *
  * Pairs go through in blocks of BLOCK, structure of arrays: one loop forms
  * the geometry of every pair of the block and D q (tsb_fast_pair, fast.h,
- * the fast path tsb_eval() itself takes first), one loop per distinct
+ * the fast path tsb_eval() itself takes first; by a Newton step for unit
+ * vectors, by square roots for others: kernel_body), one loop per distinct
  * (n, k) the Fresnel factor, and one loop the sum rho_d + s F D q of the
  * three channels, the check of each pair's error bound, and the store in
  * the caller's layout. The loops are written for the vectorizer: no calls

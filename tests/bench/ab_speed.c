@@ -12,7 +12,9 @@
  * It prints the medians over the rounds of millions per second of the
  * thread's CPU time, and the median and quartiles of the per-round ratios,
  * and the checksums of both (the same for the same answers).
- *     ab_speed LIB_A.so LIB_B.so [pairs [rounds]]
+ *     ab_speed LIB_A.so LIB_B.so [pairs [rounds [length]]]
+ * (length: of every w_i, 1 by default; another one times the batch's way
+ * for vectors not of unit length)
  * for example a worktree's build against this one:
  *     build/tests/ab_speed ../old/build/libtsbrdf.so build/libtsbrdf.so  */
 #include "bench_pairs.h"
@@ -119,9 +121,10 @@ int main(int argc, char **argv)
 {
     size_t n = argc > 3 ? (size_t)strtoull(argv[3], NULL, 10) : 1000000;
     int rounds = argc > 4 ? atoi(argv[4]) : 11;
-    if (argc < 3 || n < 1 || rounds < 1 || rounds > ROUNDS_MAX) {
-        fprintf(stderr, "usage: ab_speed LIB_A.so LIB_B.so [pairs [rounds (1-%d)]]\n",
-                ROUNDS_MAX);
+    double length = argc > 5 ? atof(argv[5]) : 1.0;
+    if (argc < 3 || n < 1 || rounds < 1 || rounds > ROUNDS_MAX || !(length > 0.0)) {
+        fprintf(stderr, "usage: ab_speed LIB_A.so LIB_B.so [pairs [rounds (1-%d) "
+                "[length of w_i]]]\n", ROUNDS_MAX);
         return 2;
     }
     static lib L[2];
@@ -134,6 +137,7 @@ int main(int argc, char **argv)
     for (size_t j = 0; j < n; ++j) { /* batch_speed's pairs and u */
         wi[j] = dir();
         wo[j] = dir();
+        wi[j].x *= length; wi[j].y *= length; wi[j].z *= length;
         u[3 * j] = unit(); u[3 * j + 1] = unit(); u[3 * j + 2] = unit();
     }
     static double rate[2][ROWS][ROUNDS_MAX], ratio[ROWS][ROUNDS_MAX];
@@ -147,8 +151,8 @@ int main(int argc, char **argv)
             }
             ratio[row][r] = rate[1][row][r] / rate[0][row][r];
         }
-    printf("%zu random pairs, one thread, %d rounds; A = %s, B = %s\n", n, rounds,
-           argv[1], argv[2]);
+    printf("%zu random pairs (|w_i| = %g), one thread, %d rounds; A = %s, B = %s\n", n,
+           length, rounds, argv[1], argv[2]);
     printf("%-8s %-9s %8s %8s %7s %15s  %s\n", "what", "material", "A M/s", "B M/s",
            "B/A", "B/A quartiles", "checksums A, B");
     for (int row = 0; row < ROWS; ++row) {

@@ -466,6 +466,22 @@ TSB_API tsb_status tsb_eval_n(const tsb_model *model, size_t n,
                               const tsb_vec3 *w_i, const tsb_vec3 *w_o,
                               double *rho);
 
+/* tsb_eval_n() for pairs and values held as structure of arrays, as
+ * wavefront renderers and array libraries hold them: pair j is w_i =
+ * (w_i[0][j], w_i[1][j], w_i[2][j]) and w_o = (w_o[0][j], w_o[1][j],
+ * w_o[2][j]), and channel c of its value goes to rho[c][j]. The same
+ * values, bit for bit, and the same status as tsb_eval_n() for the same
+ * pairs; it runs faster (no interleaving of x, y, z and of the channels:
+ * docs/performance.md). NULL for any of the nine arrays is TSB_ERR_NULL
+ * (unless n = 0, which is TSB_OK); the rho arrays must not overlap each
+ * other or the inputs. A caller's arrays declared double *w[3] need a cast
+ * to (const double *const *): C, unlike C++, does not add the inner const
+ * itself. */
+TSB_API tsb_status tsb_eval_soa(const tsb_model *model, size_t n,
+                                const double *const w_i[3],
+                                const double *const w_o[3],
+                                double *const rho[TSB_CHANNELS]);
+
 /* ------------------------------------------------------------------ */
 /* Progress and cancellation (for long bakes).                          */
 /* ------------------------------------------------------------------ */

@@ -19,6 +19,10 @@
  * 0.1, D near the bottom of the range, q near overflow) is evaluated again
  * along the careful path.
  *
+ * tsb_eval_soa is tsb_eval_n for pairs and values as structure of arrays:
+ * the same loops, which read and write the caller's arrays in either
+ * layout (kernel_body's soa, a constant where it is inlined).
+ *
  * tsb_sample_dir_n draws a block of samples in two loops (w_i and its lobe
  * weight; then u to w_o, its density and the pair's geometry), and shares
  * the channel loops with tsb_eval_n; a sample they do not hold for is
@@ -46,6 +50,13 @@
 
 /* the channel loop below is written out for three */
 typedef char tsb_batch_three_channels[TSB_CHANNELS == 3 ? 1 : -1];
+
+/* Pair p of a structure of arrays: (w[0][p], w[1][p], w[2][p]). */
+static tsb_vec3 tsb_vec3_of(const double *const *w, size_t p)
+{
+    tsb_vec3 v = { w[0][p], w[1][p], w[2][p] };
+    return v;
+}
 
 /* What the kernel needs of the model, flat. */
 typedef struct kconst {
@@ -79,14 +90,15 @@ typedef struct TSB_ALIGN64 kblock {
                                   to 1e-8: try TSB_FAST_UNIT (kernel_body) */
 } kblock;
 
-/* Pair j of the block: its geometry and D q into b, the lengths taken as
- * form says (fast.h's TSB_FAST_UNIT or TSB_FAST_ANY). Returns 1 when both
- * vectors are unit to 1e-8 (what TSB_FAST_UNIT needs). */
-TSB_FAST_INLINE long long geometry(const kconst *kc, int form, const tsb_vec3 *wi,
-                                   const tsb_vec3 *wo, kblock *b, int j)
+/* Pair j of the block, w_i = (ix, iy, iz) and w_o = (ox, oy, oz): its
+ * geometry and D q into b, the lengths taken as form says (fast.h's
+ * TSB_FAST_UNIT or TSB_FAST_ANY). Returns 1 when both vectors are unit to
+ * 1e-8 (what TSB_FAST_UNIT needs). */
+TSB_FAST_INLINE long long geometry(const kconst *kc, int form, double ix, double iy,
+                                   double iz, double ox, double oy, double oz,
+                                   kblock *b, int j)
 {
-    double cos_d, dq, err, ix = wi[j].x, iy = wi[j].y, iz = wi[j].z;
-    double ox = wo[j].x, oy = wo[j].y, oz = wo[j].z;
+    double cos_d, dq, err;
     int below;
     int good = tsb_fast_pair(kc->k2, kc->masking, form, ix, iy, iz, ox, oy, oz,
                              &cos_d, &dq, &err, &below);
@@ -98,13 +110,24 @@ TSB_FAST_INLINE long long geometry(const kconst *kc, int form, const tsb_vec3 *w
     return tsb_fast_unit_pair(ix * ix + iy * iy + iz * iz, ox * ox + oy * oy + oz * oz);
 }
 
+/* Where a block's pairs come from and its values go: tsb_vec3 pairs and
+ * rho[3 j + c] (tsb_eval_n), or six arrays of components and three of
+ * channels (tsb_eval_soa), each pointer at the block's first pair. */
+typedef struct kio {
+    const tsb_vec3 *wi, *wo;   /* tsb_eval_n                              */
+    const double *w[6];        /* tsb_eval_soa: x, y, z of w_i, of w_o    */
+    double *rho[TSB_CHANNELS]; /* channel c of pair j at rho[c][step j]   */
+} kio;
+
 /* The channels of the block's pairs from their geometry in b: F for each
- * distinct (n, k), then rho_d + s F D q of the three channels into rho (the
- * caller's layout), and b->ok[j] 1 where the fast path held (or the pair is
+ * distinct (n, k), then rho_d + s F D q of the three channels into
+ * rho[c][step j] (the caller's layout: step 3 for tsb_vec3's interleaved
+ * channels, 1 for arrays of them; a constant where inlined), and b->ok[j] 1 where the fast path held (or the pair is
  * below the horizon: rho 0). Returns 1 when it held for every pair, so
  * that the caller looks for the others only in the few blocks that have
  * them (the scan of b->ok was 8% of tsb_eval_n). */
-TSB_FAST_INLINE int channels(const kconst *kc, int nb, kblock *b, double *rho)
+TSB_FAST_INLINE int channels(const kconst *kc, int nb, kblock *b,
+                             double *const rho[TSB_CHANNELS], int step)
 {
     for (int ch = 0; ch < TSB_CHANNELS; ++ch) {
         if (kc->src[ch] != ch) continue;
@@ -134,6 +157,7 @@ TSB_FAST_INLINE int channels(const kconst *kc, int nb, kblock *b, double *rho)
     const double r0 = kc->diffuse ? kc->rho_d[0] : 0.0;
     const double r1 = kc->diffuse ? kc->rho_d[1] : 0.0;
     const double r2 = kc->diffuse ? kc->rho_d[2] : 0.0;
+    double *const o0 = rho[0], *const o1 = rho[1], *const o2 = rho[2];
     long long all = 1;
     TSB_SIMD_ALL
     for (int j = 0; j < nb; ++j) {
@@ -147,16 +171,26 @@ TSB_FAST_INLINE int channels(const kconst *kc, int nb, kblock *b, double *rho)
                        (v2 <= 1e300) & (x2 <= TSB_FAST_TOL * v2);
         b->ok[j] = ok | z;
         all &= ok | z;
-        rho[3 * j] = z ? 0.0 : v0;
-        rho[3 * j + 1] = z ? 0.0 : v1;
-        rho[3 * j + 2] = z ? 0.0 : v2;
+        o0[step * j] = z ? 0.0 : v0;
+        o1[step * j] = z ? 0.0 : v1;
+        o2[step * j] = z ? 0.0 : v2;
     }
     return all != 0;
 }
 
-TSB_FAST_INLINE int kernel_body(const kconst *kc, int nb, const tsb_vec3 *wi,
-                                const tsb_vec3 *wo, kblock *b, double *rho)
+/* Pair j of the block in its layout (soa: a constant where inlined), from
+ * kernel_body's copies of io's pointers. */
+#define KPAIR(soa, j)                                                         \
+    (soa) ? ix[j] : wi[j].x, (soa) ? iy[j] : wi[j].y, (soa) ? iz[j] : wi[j].z, \
+        (soa) ? ox[j] : wo[j].x, (soa) ? oy[j] : wo[j].y, (soa) ? oz[j] : wo[j].z
+
+TSB_FAST_INLINE int kernel_body(const kconst *kc, int nb, const kio *io, int soa,
+                                kblock *b)
 {
+    /* copies, so that the loops see pointers the stores cannot change */
+    const tsb_vec3 *const wi = io->wi, *const wo = io->wo;
+    const double *const ix = io->w[0], *const iy = io->w[1], *const iz = io->w[2];
+    const double *const ox = io->w[3], *const oy = io->w[4], *const oz = io->w[5];
     /* unit vectors (a renderer's) without square roots; a block with any
      * other length again with them. Whether the last block was all unit
      * decides how the next one starts, so that a caller whose vectors are
@@ -165,15 +199,17 @@ TSB_FAST_INLINE int kernel_body(const kconst *kc, int nb, const tsb_vec3 *wi,
     long long all = 1;
     if (b->unit) {
         TSB_SIMD_ALL
-        for (int j = 0; j < nb; ++j) all &= geometry(kc, TSB_FAST_UNIT, wi, wo, b, j);
+        for (int j = 0; j < nb; ++j)
+            all &= geometry(kc, TSB_FAST_UNIT, KPAIR(soa, j), b, j);
     }
     if (!b->unit || !all) {
         all = 1;
         TSB_SIMD_ALL
-        for (int j = 0; j < nb; ++j) all &= geometry(kc, TSB_FAST_ANY, wi, wo, b, j);
+        for (int j = 0; j < nb; ++j)
+            all &= geometry(kc, TSB_FAST_ANY, KPAIR(soa, j), b, j);
     }
     b->unit = all;
-    return channels(kc, nb, b, rho);
+    return channels(kc, nb, b, io->rho, soa ? 1 : 3);
 }
 
 /* The first loop of a block of samples: w_i normalized, its checks, and
@@ -279,30 +315,25 @@ TSB_FAST_INLINE int sampler_body(const kconst *kc, const lobe_model *lm, int nb,
     }
     TSB_SIMD
     for (int j = 0; j < nb; ++j) draw(masking, &l, u, wo, pdf, b, j);
-    return channels(kc, nb, b, rho);
+    double *const out[TSB_CHANNELS] = { rho, rho + 1, rho + 2 };
+    return channels(kc, nb, b, out, 3);
 }
 
+/* The kernel's forms for each layout: kernel_aos_* (tsb_eval_n) and
+ * kernel_soa_* (tsb_eval_soa). */
+#define TSB_KERNEL_FORM(name, soa)                                            \
+    static int name(const kconst *kc, int nb, const kio *io, kblock *b)       \
+    {                                                                         \
+        return kernel_body(kc, nb, io, soa, b);                               \
+    }
 #ifdef TSB_DISPATCH
-__attribute__((target("avx512f,fma"))) static int
-kernel_avx512(const kconst *kc, int nb, const tsb_vec3 *wi, const tsb_vec3 *wo,
-              kblock *b, double *rho)
-{
-    return kernel_body(kc, nb, wi, wo, b, rho);
-}
-
-__attribute__((target("avx2,fma"))) static int
-kernel_avx2(const kconst *kc, int nb, const tsb_vec3 *wi, const tsb_vec3 *wo,
-            kblock *b, double *rho)
-{
-    return kernel_body(kc, nb, wi, wo, b, rho);
-}
+__attribute__((target("avx512f,fma"))) TSB_KERNEL_FORM(kernel_aos_avx512, 0)
+__attribute__((target("avx2,fma"))) TSB_KERNEL_FORM(kernel_aos_avx2, 0)
+__attribute__((target("avx512f,fma"))) TSB_KERNEL_FORM(kernel_soa_avx512, 1)
+__attribute__((target("avx2,fma"))) TSB_KERNEL_FORM(kernel_soa_avx2, 1)
 #endif
-
-static int kernel_base(const kconst *kc, int nb, const tsb_vec3 *wi,
-                       const tsb_vec3 *wo, kblock *b, double *rho)
-{
-    return kernel_body(kc, nb, wi, wo, b, rho);
-}
+TSB_KERNEL_FORM(kernel_aos_base, 0)
+TSB_KERNEL_FORM(kernel_soa_base, 1)
 
 #ifdef TSB_DISPATCH
 __attribute__((target("avx512f,fma"))) static int
@@ -327,8 +358,7 @@ static int sampler_base(const kconst *kc, const lobe_model *lm, int nb,
     return sampler_body(kc, lm, nb, wi, u, wo, pdf, b, rho);
 }
 
-typedef int (*kernel_fn)(const kconst *, int, const tsb_vec3 *,
-                         const tsb_vec3 *, kblock *, double *);
+typedef int (*kernel_fn)(const kconst *, int, const kio *, kblock *);
 
 typedef int (*sampler_fn)(const kconst *, const lobe_model *, int,
                           const tsb_vec3 *, const double *, tsb_vec3 *,
@@ -336,10 +366,13 @@ typedef int (*sampler_fn)(const kconst *, const lobe_model *, int,
 
 /* The forms, by form_pick(). */
 #ifdef TSB_DISPATCH
-static const kernel_fn kernels[3] = { kernel_base, kernel_avx2, kernel_avx512 };
+static const kernel_fn kernels[2][3] = {
+    { kernel_aos_base, kernel_aos_avx2, kernel_aos_avx512 },
+    { kernel_soa_base, kernel_soa_avx2, kernel_soa_avx512 },
+};
 static const sampler_fn samplers[3] = { sampler_base, sampler_avx2, sampler_avx512 };
 #else
-static const kernel_fn kernels[1] = { kernel_base };
+static const kernel_fn kernels[2][1] = { { kernel_aos_base }, { kernel_soa_base } };
 static const sampler_fn samplers[1] = { sampler_base };
 #endif
 
@@ -370,35 +403,74 @@ static void kconst_of(const tsb_model *model, kconst *kc)
     }
 }
 
+/* Pairs [base, base + nb) of a call into io, in its layout. */
+static void kio_at(kio *io, int soa, const tsb_vec3 *w_i, const tsb_vec3 *w_o,
+                   const double *const *wi3, const double *const *wo3,
+                   double *rho, double *const *rho3, size_t base)
+{
+    for (int c = 0; c < 3; ++c) {
+        io->w[c] = soa ? wi3[c] + base : NULL;
+        io->w[3 + c] = soa ? wo3[c] + base : NULL;
+    }
+    io->wi = soa ? NULL : w_i + base;
+    io->wo = soa ? NULL : w_o + base;
+    for (int c = 0; c < TSB_CHANNELS; ++c)
+        io->rho[c] = soa ? rho3[c] + base : rho + 3 * base + c;
+}
+
+/* tsb_eval_n (soa 0: w_i, w_o, rho) and tsb_eval_soa (soa 1: wi3, wo3,
+ * rho3): the blocks through the kernel, and the pairs it does not hold
+ * for, or every pair of a model it cannot take, the careful way. */
+static tsb_status eval_batch(const tsb_model *model, size_t n, int soa,
+                             const tsb_vec3 *w_i, const tsb_vec3 *w_o,
+                             const double *const *wi3, const double *const *wo3,
+                             double *rho, double *const *rho3)
+{
+    tsb_status first = TSB_OK;
+    int vector = model->path == TSB_PATH_VECTOR && tsb_model_check(model) == TSB_OK;
+    kconst kc;
+    kblock b;
+    kio io;
+    kernel_fn kernel = kernels[soa][form_pick()];
+    if (vector) kconst_of(model, &kc);
+    b.unit = 1;
+    for (size_t base = 0; base < n; base += BLOCK) {
+        int nb = n - base < BLOCK ? (int)(n - base) : BLOCK;
+        kio_at(&io, soa, w_i, w_o, wi3, wo3, rho, rho3, base);
+        if (vector && kernel(&kc, nb, &io, &b)) continue;
+        for (int j = 0; j < nb; ++j) {
+            if (vector && b.ok[j]) continue;
+            size_t p = base + (size_t)j;
+            tsb_vec3 a = soa ? tsb_vec3_of(wi3, p) : w_i[p];
+            tsb_vec3 o = soa ? tsb_vec3_of(wo3, p) : w_o[p];
+            double r[TSB_CHANNELS] = { 0.0, 0.0, 0.0 };
+            /* the paper path, or a model tsb_model_init did not make:
+             * tsb_eval, which says so */
+            tsb_status st = vector ? tsb_eval_careful(model, a, o, r)
+                                   : tsb_eval(model, a, o, r);
+            for (int c = 0; c < TSB_CHANNELS; ++c) io.rho[c][(soa ? 1 : 3) * j] = r[c];
+            if (st != TSB_OK && first == TSB_OK) first = st;
+        }
+    }
+    return first;
+}
+
 tsb_status tsb_eval_n(const tsb_model *model, size_t n, const tsb_vec3 *w_i,
                       const tsb_vec3 *w_o, double *rho)
 {
     if (n == 0) return TSB_OK;
     if (!model || !w_i || !w_o || !rho) return TSB_ERR_NULL;
-    tsb_status first = TSB_OK;
-    if (model->path != TSB_PATH_VECTOR || tsb_model_check(model) != TSB_OK) {
-        for (size_t j = 0; j < n; ++j) {
-            tsb_status st = tsb_eval(model, w_i[j], w_o[j], rho + 3 * j);
-            if (st != TSB_OK && first == TSB_OK) first = st;
-        }
-        return first;
-    }
-    kconst kc;
-    kconst_of(model, &kc);
-    kblock b;
-    kernel_fn kernel = kernels[form_pick()];
-    b.unit = 1;
-    for (size_t base = 0; base < n; base += BLOCK) {
-        int nb = n - base < BLOCK ? (int)(n - base) : BLOCK;
-        if (kernel(&kc, nb, w_i + base, w_o + base, &b, rho + 3 * base)) continue;
-        for (int j = 0; j < nb; ++j) {
-            if (b.ok[j]) continue;
-            size_t p = base + (size_t)j;
-            tsb_status st = tsb_eval_careful(model, w_i[p], w_o[p], rho + 3 * p);
-            if (st != TSB_OK && first == TSB_OK) first = st;
-        }
-    }
-    return first;
+    return eval_batch(model, n, 0, w_i, w_o, NULL, NULL, rho, NULL);
+}
+
+tsb_status tsb_eval_soa(const tsb_model *model, size_t n, const double *const w_i[3],
+                        const double *const w_o[3], double *const rho[TSB_CHANNELS])
+{
+    if (n == 0) return TSB_OK;
+    if (!model || !w_i || !w_o || !rho) return TSB_ERR_NULL;
+    for (int c = 0; c < 3; ++c)
+        if (!w_i[c] || !w_o[c] || !rho[c]) return TSB_ERR_NULL;
+    return eval_batch(model, n, 1, NULL, NULL, w_i, w_o, NULL, rho);
 }
 
 tsb_status tsb_sample_dir_n(const tsb_model *model, size_t n, const tsb_vec3 *w_i,

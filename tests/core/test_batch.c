@@ -3,7 +3,8 @@
  * give the careful path's values (tsb_eval_careful) to 1e-13 relative on
  * every pair (10^6 random pairs and the hard cases), the same horizon rule
  * and the same statuses; tsb_eval_n's status is the first non-OK status in
- * pair order. */
+ * pair order. tsb_eval_soa gives tsb_eval_n's values bit for bit, and its
+ * status, on every case. */
 #include "tsb_test.h"
 
 #include <tsbrdf.h>
@@ -41,14 +42,40 @@ static double rel3(const double *a, const double *b)
     return worst;
 }
 
-/* Evaluates n pairs the three ways and compares with the careful path;
- * returns the largest relative difference. */
+/* tsb_eval_soa on the n pairs, as nine arrays: the same bits in every
+ * channel as tsb_eval_n's rb, and the same status st. */
+static void same_as_soa(const tsb_model *m, size_t n, const tsb_vec3 *wi,
+                        const tsb_vec3 *wo, const double *rb, tsb_status st)
+{
+    double *a = malloc(9 * n * sizeof *a);
+    assert_non_null(a);
+    const double *i3[3] = { a, a + n, a + 2 * n }, *o3[3] = { a + 3 * n, a + 4 * n, a + 5 * n };
+    double *const r3[3] = { a + 6 * n, a + 7 * n, a + 8 * n };
+    for (size_t j = 0; j < n; ++j) {
+        a[j] = wi[j].x, a[n + j] = wi[j].y, a[2 * n + j] = wi[j].z;
+        a[3 * n + j] = wo[j].x, a[4 * n + j] = wo[j].y, a[5 * n + j] = wo[j].z;
+    }
+    assert_int_equal(tsb_eval_soa(m, n, i3, o3, r3), st);
+    for (size_t j = 0; j < n; ++j)
+        for (int c = 0; c < 3; ++c)
+            if (memcmp(&r3[c][j], &rb[3 * j + c], sizeof(double)) != 0) {
+                print_error("pair %zu channel %d: tsb_eval_soa %.17g, tsb_eval_n %.17g\n", j, c,
+                            r3[c][j], rb[3 * j + c]);
+                fail();
+            }
+    free(a);
+}
+
+/* Evaluates n pairs the four ways (tsb_eval_soa as tsb_eval_n, bit for
+ * bit) and compares with the careful path; returns the largest relative
+ * difference. */
 static double compare(const tsb_model *m, size_t n, const tsb_vec3 *wi,
                     const tsb_vec3 *wo)
 {
     double *rb = malloc(3 * n * sizeof *rb);
     assert_non_null(rb);
     tsb_status st = tsb_eval_n(m, n, wi, wo, rb), first = TSB_OK;
+    same_as_soa(m, n, wi, wo, rb, st);
     double worst = 0.0;
     size_t wj = 0;
     for (size_t j = 0; j < n; ++j) {
@@ -305,6 +332,31 @@ static void hard_cases(void **state)
     assert_true(rho[0] == 0.0);
     assert_int_equal(tsb_eval_n(&m, 0, NULL, NULL, NULL), TSB_OK);
     assert_int_equal(tsb_eval_n(NULL, 1, wi, wo, rho), TSB_ERR_NULL);
+    /* tsb_eval_soa: any of its nine arrays NULL */
+    {
+        const double x = 0.6, y = 0.0, z = 0.8;
+        const double *i3[3] = { &x, &y, &z }, *o3[3] = { &x, &y, &z };
+        double r[3];
+        double *r3[3] = { r, r + 1, r + 2 };
+        assert_int_equal(tsb_eval_soa(&m, 0, NULL, NULL, NULL), TSB_OK);
+        assert_int_equal(tsb_eval_soa(NULL, 1, i3, o3, r3), TSB_ERR_NULL);
+        assert_int_equal(tsb_eval_soa(&m, 1, NULL, o3, r3), TSB_ERR_NULL);
+        assert_int_equal(tsb_eval_soa(&m, 1, i3, NULL, r3), TSB_ERR_NULL);
+        assert_int_equal(tsb_eval_soa(&m, 1, i3, o3, NULL), TSB_ERR_NULL);
+        for (int k = 0; k < 9; ++k) {
+            const double *i4[3] = { &x, &y, &z }, *o4[3] = { &x, &y, &z };
+            double *r4[3] = { r, r + 1, r + 2 };
+            if (k < 3) i4[k] = NULL;
+            else if (k < 6) o4[k - 3] = NULL;
+            else r4[k - 6] = NULL;
+            assert_int_equal(tsb_eval_soa(&m, 1, i4, o4, r4), TSB_ERR_NULL);
+        }
+        assert_int_equal(tsb_eval_soa(&m, 1, i3, o3, r3), TSB_OK);
+        tsb_vec3 v = { x, y, z };
+        double e[3];
+        assert_int_equal(tsb_eval(&m, v, v, e), TSB_OK);
+        assert_true(r[0] == e[0] && r[1] == e[1] && r[2] == e[2]);
+    }
     /* the paper path goes pair by pair through tsb_eval */
     tsb_material mat = m.mat;
     assert_int_equal(tsb_model_init(&m, &mat, TSB_PATH_PAPER), TSB_OK);

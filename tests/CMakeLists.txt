@@ -142,6 +142,19 @@ target_compile_options(batch_speed PRIVATE ${TSB_WARNINGS})
 target_compile_definitions(batch_speed PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(batch_speed PRIVATE tsbrdf_internal m)
 
+# prototype_speed: tsb_eval_n and tsb_eval_soa beside issue 12's prototype,
+# re-made (a program, not a test; docs/performance.md). Its prototype is
+# vectorized with glibc's libmvec, which glibc declares under -ffast-math:
+# this file alone is built so, and only where libmvec is found.
+find_library(TSB_LIBMVEC mvec)
+if(TSB_LIBMVEC AND CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  add_executable(prototype_speed bench/prototype_speed.c)
+  target_compile_options(prototype_speed PRIVATE ${TSB_WARNINGS} -ffast-math -fopenmp-simd)
+  target_compile_definitions(prototype_speed PRIVATE _POSIX_C_SOURCE=200809L)
+  target_include_directories(prototype_speed PRIVATE ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(prototype_speed PRIVATE tsbrdf ${TSB_LIBMVEC} m)
+endif()
+
 # ab_speed: two builds of the library side by side in one process, by
 # dlopen (a program, not a test; docs/performance.md). The test runs it on
 # a few pairs with this build as both A and B, so that it keeps working.

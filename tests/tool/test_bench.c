@@ -36,7 +36,7 @@ static const char *const quick_rows[] = {
     "effects-merl,all on,", "effects-merl,fresnel off,",
     "effects-merl,masking off,", "effects-merl,diffuse off,",
     "effects-lobes,all on,", "effects-lobes,diffuse off,",
-    "rgl-bake,64x160,", "batch,tsb_eval,", "batch,tsb_eval_n,",
+    "rgl-bake,64x160,", "batch,tsb_eval,", "batch,tsb_eval_n,", "batch,tsb_eval_soa,",
     "batch,tsb_sample_dir,", "batch,tsb_sample_dir_n,"};
 
 #define HEADER "task,setting,seconds,bytes,max_rel_err,rms_rel_err"

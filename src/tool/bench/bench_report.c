@@ -153,8 +153,10 @@ void bench_put_references(const bench *b)
         put_wrapped("batch", "what a renderer calls per sample, one thread, at "
                              "the merl-lookup pairs: the careful path alone "
                              "(tsb_eval before its fast path), tsb_eval pair "
-                             "by pair and tsb_eval_n over all of them (max and "
-                             "rms relative error against the careful path), "
+                             "by pair, tsb_eval_n over all of them and "
+                             "tsb_eval_soa over all of them as structure of "
+                             "arrays (max and rms relative error against the "
+                             "careful path), "
                              "tsb_sample_dir sample by sample and "
                              "tsb_sample_dir_n over all of them (u from "
                              "splitmix64); seconds per 10^6 calls.");

@@ -21,8 +21,9 @@
  * BLOCK pairs. It keeps libmvec's acos, where the issue's "acos replaced by
  * a polynomial in alpha^2 where that is accurate" does not say enough to
  * be re-made; so it may run slower than the issue's. Its kernel is built
- * for AVX2 with FMA and picked when the processor has them, as the
- * library's is (no -march in the build), else for the baseline.
+ * for AVX-512 and for AVX2, each with FMA, and the widest the processor
+ * has is picked, as the library's is (no -march in the build), else the
+ * baseline.
  *
  * Every round runs the three back to back (rotating which goes first) and
  * takes the ratios within the round; it prints the medians over the rounds
@@ -95,6 +96,15 @@ __attribute__((target("avx2,fma"))) static void block_avx2(PROTO_ARGS)
 {
     PROTO_BLOCK_BODY(fresnel_avx2)
 }
+__attribute__((target("avx512f,fma"))) static void
+fresnel_avx512(int nb, const double *cd, double n, double k, double *F)
+{
+    PROTO_FRESNEL_BODY
+}
+__attribute__((target("avx512f,fma"))) static void block_avx512(PROTO_ARGS)
+{
+    PROTO_BLOCK_BODY(fresnel_avx512)
+}
 #endif
 
 static void fresnel_base(int nb, const double *cd, double n, double k, double *F)
@@ -122,6 +132,7 @@ static void prototype(const tsb_material *m, size_t n, const double *const w[6],
     void (*block)(PROTO_ARGS) = block_base;
 #ifdef PROTO_AVX2
     if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) block = block_avx2;
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("fma")) block = block_avx512;
 #endif
     for (size_t b = 0; b < n; b += BLOCK) {
         int nb = n - b < BLOCK ? (int)(n - b) : BLOCK;

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""drjit_batch.py BUILD [PAIRS] - tsb_eval_n against Dr.Jit's LLVM backend.
+"""drjit_batch.py BUILD [PAIRS [ROUNDS]] - tsb_eval_n against Dr.Jit's LLVM backend.
 
 A benchmark, not a test: it measures and asserts nothing.
 
@@ -9,7 +9,9 @@ presets paper-al and gold (their constants read from the library, so they
 cannot drift), it times
   - tsb_eval_n of BUILD/libtsbrdf.so through ctypes, one call on one
     thread, and the same pairs split in two halves on two Python threads
-    (ctypes releases the GIL);
+    (ctypes releases the GIL); and tsb_eval_soa the same way, on the
+    components as arrays of their own, as Dr.Jit takes them (its values
+    must be tsb_eval_n's to the last bit, or the script stops);
   - eq. (12) written plainly in Dr.Jit, LLVM backend, Float64, on 1 and 2
     threads (drjit.set_thread_count): normalize, h = (w_i + w_o) / |.|,
     alpha = acos(h.z), cos psi' = w_i . h, D = exp(-(c alpha_deg)^2),
@@ -17,19 +19,23 @@ cannot drift), it times
     form, equal to Table I), F the unpolarized conductor Fresnel of
     src/core/fresnel.c, rho = rho_d + s F G D / (cos psi cos th), once per
     distinct (n, k) for F; also with alpha = atan2(|h_xy|, h_z).
-Each timing is the median of RUNS calls after a warm-up; a Dr.Jit call
-includes tracing the expression, launching the kernel and waiting for it
-(drjit.eval + drjit.sync_thread); the first call, which compiles the
-kernel (or loads it from Dr.Jit's disk cache), is reported apart. It
-prints millions of evaluations per second of wall time and per second of
-process CPU time (all threads: a per-core rate), the ratio of the speeds
-on one thread, Dr.Jit's relative difference from tsb_eval_n (max and
-median over all channels) and the load average (`uptime`) at start and end.
+After a warm-up, every evaluator runs once in each of ROUNDS (11) rounds, back to
+back (which goes first rotating), so that the ratios are taken within a
+round: on a shared machine the rates drift by tens of per cent from one
+minute to the next. A Dr.Jit call includes tracing the expression,
+launching the kernel and waiting for it (drjit.eval + drjit.sync_thread);
+the first call, which compiles the kernel (or loads it from Dr.Jit's disk
+cache), is reported apart. It prints the medians over the rounds of
+millions of evaluations per second of wall time and per second of process
+CPU time (all threads: a per-core rate), the median and quartiles of the
+per-round ratio of tsb_eval_n's speed to each evaluator's on one thread,
+Dr.Jit's relative difference from tsb_eval_n (max and median over all
+channels) and the load average (`uptime`) at start and end.
 
 Run it with a Python that has drjit and numpy, for instance the venv of
 tests/io/rgl_mitsuba.py:
 
-    BUILD/venv/bin/python tests/bench/drjit_batch.py BUILD [PAIRS]
+    BUILD/venv/bin/python tests/bench/drjit_batch.py BUILD [PAIRS [ROUNDS]]
 
 Run by any other Python it creates BUILD/venv the way rgl_mitsuba.py does
 (drjit and numpy from PyPI; reused if it exists) and runs itself there.
@@ -47,7 +53,7 @@ import time
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 from pyenv import ensure_venv, find_llvm19  # noqa: E402
 
-RUNS = 7
+RUNS = 11
 SEED = 20260112
 MATERIALS = ("paper-al", "gold")
 DEG = 3.141592653589793 / 180.0
@@ -97,6 +103,8 @@ def load_library(path):
                                    ctypes.c_int]
     lib.tsb_eval_n.argtypes = [ctypes.POINTER(Model), ctypes.c_size_t, ctypes.c_void_p,
                                ctypes.c_void_p, ctypes.c_void_p]
+    lib.tsb_eval_soa.argtypes = [ctypes.POINTER(Model), ctypes.c_size_t, ctypes.c_void_p,
+                                 ctypes.c_void_p, ctypes.c_void_p]
     return lib
 
 
@@ -121,9 +129,24 @@ def eval_n(lib, model, wi, wo, rho, lo=0, hi=None):
         raise SystemExit("tsb_eval_n returned status %d" % st)
 
 
-def eval_n_threads(lib, model, wi, wo, rho, threads):
-    cuts = [len(wi) * t // threads for t in range(threads + 1)]
-    ts = [threading.Thread(target=eval_n, args=(lib, model, wi, wo, rho, a, b))
+def eval_soa(lib, model, wi, wo, rho, lo=0, hi=None):
+    """tsb_eval_soa on pairs lo..hi-1 of the lists of three contiguous
+    arrays wi, wo (components) and rho (channels)."""
+    hi = len(wi[0]) if hi is None else hi
+
+    def ptrs(arrays):
+        return (ctypes.c_void_p * 3)(*(a.ctypes.data + lo * a.strides[0] for a in arrays))
+    st = lib.tsb_eval_soa(ctypes.byref(model), hi - lo, ptrs(wi), ptrs(wo), ptrs(rho))
+    if st != 0:
+        raise SystemExit("tsb_eval_soa returned status %d" % st)
+
+
+def eval_threads(fn, lib, model, wi, wo, rho, threads):
+    """fn (eval_n or eval_soa) on the pairs cut in `threads` parts, each
+    on a Python thread of its own (ctypes releases the GIL)."""
+    n = len(wi[0]) if isinstance(wi, list) else len(wi)
+    cuts = [n * t // threads for t in range(threads + 1)]
+    ts = [threading.Thread(target=fn, args=(lib, model, wi, wo, rho, a, b))
           for a, b in zip(cuts, cuts[1:])]
     for t in ts:
         t.start()
@@ -227,15 +250,32 @@ class LongDouble:
 
 # ---------------------------------------------------------------- timing
 
-def timed(fn, runs):
-    """(median wall seconds, median process CPU seconds) of runs calls."""
-    wall, cpu = [], []
-    for _ in range(runs):
-        w0, c0 = time.perf_counter(), time.process_time()
-        fn()
-        wall.append(time.perf_counter() - w0)
-        cpu.append(time.process_time() - c0)
-    return statistics.median(wall), statistics.median(cpu)
+def rounds(fns, runs):
+    """Wall and process CPU seconds of every call of each of fns, run back
+    to back in each of `runs` rounds (which goes first rotating), so that
+    their ratios can be taken within a round: on a shared machine the rate
+    drifts by tens of per cent between minutes, more than the ratios here.
+    For each fn, a list of (wall, cpu), one per round."""
+    out = [[] for _ in fns]
+    for r in range(runs):
+        for j in range(len(fns)):
+            i = (j + r) % len(fns)
+            w0, c0 = time.perf_counter(), time.process_time()
+            fns[i]()
+            out[i].append((time.perf_counter() - w0, time.process_time() - c0))
+    return out
+
+
+def median_of(times, part):
+    return statistics.median(t[part] for t in times)
+
+
+def ratio_quartiles(base, other):
+    """Median and quartiles of the per-round ratios of other's wall time to
+    base's: base's speed over other's."""
+    r = sorted(o[0] / b[0] for b, o in zip(base, other))
+    q = statistics.quantiles(r, n=4) if len(r) > 1 else [r[0]] * 3
+    return q[1], q[0], q[2]
 
 
 def rel_diff(np, mat, got, ref, wi, wo):
@@ -276,6 +316,7 @@ def main(argv):
         return 2
     build, libpath = paths(argv[1])
     n = int(float(argv[2])) if len(argv) > 2 else 1000000
+    runs = int(argv[3]) if len(argv) > 3 else RUNS
     if "DRJIT_LIBLLVM_PATH" not in os.environ:
         llvm = find_llvm19()
         if llvm is None:
@@ -305,7 +346,8 @@ def main(argv):
         (lib.tsb_version().decode(), libpath, dr.__version__,
          ".".join(map(str, dr.detail.llvm_version())), os.environ["DRJIT_LIBLLVM_PATH"],
          np.__version__, sys.version.split()[0]))
-    log("%d pairs, medians of %d runs; start: %s" % (n, RUNS, load0))
+    log("%d pairs, medians of %d rounds (every evaluator once a round, back to back); "
+        "start: %s" % (n, runs, load0))
 
     rng = np.random.default_rng(SEED)
 
@@ -320,6 +362,10 @@ def main(argv):
     dr.eval(dwi, dwo)
     dr.sync_thread()
 
+    # tsb_eval_soa's layout: the components and channels as arrays of their own
+    swi = [np.ascontiguousarray(wi[:, c]) for c in range(3)]
+    swo = [np.ascontiguousarray(wo[:, c]) for c in range(3)]
+
     dr.set_flag(dr.JitFlag.KernelHistory, True)
     variants = ("acos", "atan2")
     target = None
@@ -328,12 +374,20 @@ def main(argv):
         model = make_model(lib, name)
         ref = np.empty((n, 3))
         eval_n(lib, model, wi, wo, ref)  # warm-up
-        c1 = timed(lambda: eval_n(lib, model, wi, wo, ref), RUNS)
         got2 = np.empty((n, 3))
-        c2 = timed(lambda: eval_n_threads(lib, model, wi, wo, got2, 2), RUNS)
-        rows.append((name, "tsb_eval_n (ctypes)", c1, c2, None, None, None))
+        soa = [np.empty(n) for _ in range(3)]
+        eval_soa(lib, model, swi, swo, soa)
+        if not np.array_equal(np.stack(soa, axis=1), ref):
+            raise SystemExit("tsb_eval_soa's values are not tsb_eval_n's")
+        lib_fns = [("tsb_eval_n (ctypes)",
+                    lambda: eval_n(lib, model, wi, wo, ref),
+                    lambda: eval_threads(eval_n, lib, model, wi, wo, got2, 2)),
+                   ("tsb_eval_soa (ctypes)",
+                    lambda: eval_soa(lib, model, swi, swo, soa),
+                    lambda: eval_threads(eval_soa, lib, model, swi, swo, soa, 2))]
+        dr_fns, firsts = [], []
         for form in variants:
-            def run():
+            def run(form=form):
                 out = drjit_rho(dr, model.mat, dwi, dwo, form)
                 dr.eval(out)
                 dr.sync_thread()
@@ -346,35 +400,43 @@ def main(argv):
             hist = [k for k in dr.kernel_history() if k["size"] == n]
             got = np.stack([np.array(o) for o in out], axis=1)
             del out
-            d1 = timed(run, RUNS)
-            dr.set_thread_count(2)
-            run()
-            d2 = timed(run, RUNS)
             compiled = "; ".join("%s codegen %.1f ms, LLVM %.1f ms, run %.1f ms" %
                                  ("disk cache" if k["cache_disk"] else
                                   "memory cache" if k["cache_hit"] else "compiled",
                                   k["codegen_time"], k["backend_time"],
                                   k["execution_time"]) for k in hist)
             diff = rel_diff(np, model.mat, got, ref, wi, wo)
-            rows.append((name, "Dr.Jit Float64, " + form, d1, d2, first, diff,
-                         compiled + "\n    " + diff[2]))
+            dr_fns.append(run)
+            firsts.append((form, first, diff, compiled + "\n    " + diff[2]))
             target = target or llvm_target(hist)
+        # one thread, then two: every evaluator once a round
+        dr.set_thread_count(1)
+        t1 = rounds([f[1] for f in lib_fns] + dr_fns, runs)
+        dr.set_thread_count(2)
+        dr_fns[0]()
+        t2 = rounds([f[2] for f in lib_fns] + dr_fns, runs)
+        for i, (what, _, _) in enumerate(lib_fns):
+            rows.append((name, what, t1[i], t2[i], None, None, None,
+                         ratio_quartiles(t1[0], t1[i])))
+        for j, (form, first, diff, compiled) in enumerate(firsts):
+            i = len(lib_fns) + j
+            rows.append((name, "Dr.Jit Float64, " + form, t1[i], t2[i], first, diff,
+                         compiled, ratio_quartiles(t1[0], t1[i])))
 
     log("")
     log("| material | evaluator | 1 thread M/s wall / cpu | 2 threads M/s wall / cpu | "
-        "tsb_eval_n speed / its, 1 thread | first call | max rel diff | median rel diff |")
+        "tsb_eval_n speed / its, 1 thread (quartiles) | first call | max rel diff | "
+        "median rel diff |")
     log("|---|---|---:|---:|---:|---:|---:|---:|")
-    base = None
-    for name, what, t1, t2, first, diff, _ in rows:
-        if first is None:
-            base = t1[0]
-        log("| %s | %s | %.1f / %.1f | %.1f / %.1f | %s | %s | %s | %s |" %
-            (name, what, n / t1[0] * 1e-6, n / t1[1] * 1e-6, n / t2[0] * 1e-6,
-             n / t2[1] * 1e-6, "%.2f" % (t1[0] / base) if first is not None else "1",
+    for name, what, t1, t2, first, diff, _, ratio in rows:
+        log("| %s | %s | %.1f / %.1f | %.1f / %.1f | %.3f (%.3f-%.3f) | %s | %s | %s |" %
+            (name, what, n / median_of(t1, 0) * 1e-6, n / median_of(t1, 1) * 1e-6,
+             n / median_of(t2, 0) * 1e-6, n / median_of(t2, 1) * 1e-6,
+             ratio[0], ratio[1], ratio[2],
              "%.0f ms" % (first * 1e3) if first is not None else "",
              "%.2e" % diff[0] if diff else "", "%.2e" % diff[1] if diff else ""))
     log("")
-    for name, what, _, _, first, _, compiled in rows:
+    for name, what, _, _, first, _, compiled, _ in rows:
         if first is not None:
             log("%s, %s, first call: %s" % (name, what, compiled))
     log("Dr.Jit's kernels: %s" % target)

@@ -391,10 +391,10 @@ TSB_API tsb_status tsb_albedo_deg(const tsb_model *model, double psi_deg, int sa
  * it must point above the horizon, w_i.z > 0) from three numbers u1, u2, u3
  * uniform in [0, 1) (1 is accepted and taken as the largest double below
  * it). Gives the unit direction *w_o, its density *pdf per unit solid angle
- * of w_o (the value tsb_pdf() gives for it) and rho, the BRDF at the pair
- * (tsb_eval()'s value to 1e-13 relative: the same fast path, on the
- * quantities the density already formed), so that a renderer weights the
- * sample by rho cos(th) / pdf. The same u give the same sample.
+ * of w_o (the value tsb_pdf() gives for it, within 1 ulp) and rho, the
+ * BRDF at the pair (tsb_eval()'s value to 1e-13 relative: the same fast
+ * path, on the quantities the density already formed), so that a renderer
+ * weights the sample by rho cos(th) / pdf. The same u give the same sample.
  *
  * The density is a mixture of a facet lobe (the facet normal h drawn from
  * p(alpha) ~ exp(-k^2 alpha^2) alpha on [0, pi/2], k = c per radian,

@@ -173,18 +173,19 @@ TSB_FAST_INLINE tsb_status sample_body(const tsb_model *m, const tsb_vec3 *w_i,
         sample_facet(&l, i, u2, u3, o);
     else
         sample_cosine(u2, u3, o);
+    /* w_o as drawn (unit to rounding), and o its unit vector as tsb_pdf()
+     * takes it (near w_o = -w_i the density hangs on the last bits of o):
+     * so that pdf is tsb_pdf()'s but for its last bit, where GCC fuses the
+     * density's products differently here and there (1 ulp, in 8% of
+     * samples; the density out of line, shared, gave the same bits but
+     * cost 11% of a sample). w_o as drawn, not normalized once more: +4-6%
+     * (A/B in one process, Zen 5). */
     tsb_vec3 v = { o[0], o[1], o[2] };
     if (!tsb_fast_unit(v, o)) { /* cannot happen: |w_o| = 1 to rounding */
-        o[0] = o[1] = 0.0;
-        o[2] = 1.0;
+        v.x = v.y = o[0] = o[1] = 0.0;
+        v.z = o[2] = 1.0;
     }
-    w_o->x = o[0];
-    w_o->y = o[1];
-    w_o->z = o[2];
-    /* the density of *w_o as tsb_pdf() takes it, normalized once more: so
-     * that pdf is tsb_pdf()'s to the last bit (near w_o = -w_i it hangs on
-     * the last bits of o) */
-    tsb_fast_unit(*w_o, o);
+    *w_o = v;
     pair_geom g;
     *pdf = mixture_pdf(&l, i, o, &g);
     if (!(o[2] >= 0.0)) return TSB_OK; /* below the horizon: rho = 0 */

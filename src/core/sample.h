@@ -80,18 +80,27 @@ TSB_FAST_INLINE double lobe_weight(const lobe_model *lm, double cos_i)
 /* sin a and cos a for |a| <= pi/2 by their Taylor series to a^23 and a^22
  * (the first term left out is below 2e-17 there): the range needs none of
  * libm's argument reduction, and the two sincos calls were 15% of a
- * sample. */
+ * sample. By Estrin's scheme, as fast.h's polynomials: a chain of 6 steps
+ * instead of Horner's 12, tsb_sample_dir 3% faster for paper-al (A/B in
+ * one process, Zen 5), within 3.1 ulp of sin and 3.5 2^-53 of cos
+ * (Horner's: 2.8 and 2.1). */
 TSB_FAST_INLINE void sincos_half(double a, double *s, double *c)
 {
-    double x = a * a;
-    *c = 1.0 + x * (-1.0 / 2 + x * (1.0 / 24 + x * (-1.0 / 720 + x * (1.0 / 40320 +
-         x * (-1.0 / 3628800 + x * (1.0 / 479001600 + x * (-1.0 / 87178291200.0 +
-         x * (1.0 / 20922789888000.0 + x * (-1.0 / 6402373705728000.0 +
-         x * (1.0 / 2432902008176640000.0 + x * (-1.0 / 1.1240007277776077e21)))))))))));
-    *s = a * (1.0 + x * (-1.0 / 6 + x * (1.0 / 120 + x * (-1.0 / 5040 + x * (1.0 / 362880 +
-         x * (-1.0 / 39916800 + x * (1.0 / 6227020800.0 + x * (-1.0 / 1307674368000.0 +
-         x * (1.0 / 355687428096000.0 + x * (-1.0 / 121645100408832000.0 +
-         x * (1.0 / 51090942171709440000.0 + x * (-1.0 / 2.585201673888498e22))))))))))));
+    double x = a * a, x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
+    double c01 = -1.0 / 2 + x * (1.0 / 24), c23 = -1.0 / 720 + x * (1.0 / 40320);
+    double c45 = -1.0 / 3628800 + x * (1.0 / 479001600);
+    double c67 = -1.0 / 87178291200.0 + x * (1.0 / 20922789888000.0);
+    double c89 = -1.0 / 6402373705728000.0 + x * (1.0 / 2432902008176640000.0);
+    double cq = (c01 + x2 * c23) + x4 * (c45 + x2 * c67) +
+                x8 * (c89 + x2 * (-1.0 / 1.1240007277776077e21));
+    double s01 = -1.0 / 6 + x * (1.0 / 120), s23 = -1.0 / 5040 + x * (1.0 / 362880);
+    double s45 = -1.0 / 39916800 + x * (1.0 / 6227020800.0);
+    double s67 = -1.0 / 1307674368000.0 + x * (1.0 / 355687428096000.0);
+    double s89 = -1.0 / 121645100408832000.0 + x * (1.0 / 51090942171709440000.0);
+    double sq = (s01 + x2 * s23) + x4 * (s45 + x2 * s67) +
+                x8 * (s89 + x2 * (-1.0 / 2.585201673888498e22));
+    *c = 1.0 + x * cq;
+    *s = a + a * (x * sq);
 }
 
 /* sin and cos of phi = 2 pi u, u in [0, 1): of b = pi u - pi/2 in

@@ -84,23 +84,34 @@ TSB_FAST_INLINE double lobe_weight(const lobe_model *lm, double cos_i)
  * instead of Horner's 12, tsb_sample_dir 3% faster for paper-al (A/B in
  * one process, Zen 5), within 3.1 ulp of sin and 3.5 2^-53 of cos
  * (Horner's: 2.8 and 2.1). */
+/* p[0] + p[1] x + ... + p[10] x^10 by Estrin's scheme, given x^2, x^4
+ * and x^8: pairs, then x^2, x^4, x^8 (fast.h's order). */
+TSB_FAST_INLINE double estrin10(double x, double x2, double x4, double x8,
+                                const double p[11])
+{
+    return ((p[0] + x * p[1]) + x2 * (p[2] + x * p[3])) +
+           x4 * ((p[4] + x * p[5]) + x2 * (p[6] + x * p[7])) +
+           x8 * ((p[8] + x * p[9]) + x2 * p[10]);
+}
+
 TSB_FAST_INLINE void sincos_half(double a, double *s, double *c)
 {
+    /* the terms from x = a^2 on, over x: cos = 1 + x C(x), sin = a (1 + x S(x)) */
+    static const double C[11] = {
+        -1.0 / 2, 1.0 / 24, -1.0 / 720, 1.0 / 40320, -1.0 / 3628800,
+        1.0 / 479001600, -1.0 / 87178291200.0, 1.0 / 20922789888000.0,
+        -1.0 / 6402373705728000.0, 1.0 / 2432902008176640000.0,
+        -1.0 / 1.1240007277776077e21
+    };
+    static const double S[11] = {
+        -1.0 / 6, 1.0 / 120, -1.0 / 5040, 1.0 / 362880, -1.0 / 39916800,
+        1.0 / 6227020800.0, -1.0 / 1307674368000.0, 1.0 / 355687428096000.0,
+        -1.0 / 121645100408832000.0, 1.0 / 51090942171709440000.0,
+        -1.0 / 2.585201673888498e22
+    };
     double x = a * a, x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
-    double c01 = -1.0 / 2 + x * (1.0 / 24), c23 = -1.0 / 720 + x * (1.0 / 40320);
-    double c45 = -1.0 / 3628800 + x * (1.0 / 479001600);
-    double c67 = -1.0 / 87178291200.0 + x * (1.0 / 20922789888000.0);
-    double c89 = -1.0 / 6402373705728000.0 + x * (1.0 / 2432902008176640000.0);
-    double cq = (c01 + x2 * c23) + x4 * (c45 + x2 * c67) +
-                x8 * (c89 + x2 * (-1.0 / 1.1240007277776077e21));
-    double s01 = -1.0 / 6 + x * (1.0 / 120), s23 = -1.0 / 5040 + x * (1.0 / 362880);
-    double s45 = -1.0 / 39916800 + x * (1.0 / 6227020800.0);
-    double s67 = -1.0 / 1307674368000.0 + x * (1.0 / 355687428096000.0);
-    double s89 = -1.0 / 121645100408832000.0 + x * (1.0 / 51090942171709440000.0);
-    double sq = (s01 + x2 * s23) + x4 * (s45 + x2 * s67) +
-                x8 * (s89 + x2 * (-1.0 / 2.585201673888498e22));
-    *c = 1.0 + x * cq;
-    *s = a + a * (x * sq);
+    *c = 1.0 + x * estrin10(x, x2, x4, x8, C);
+    *s = a + a * (x * estrin10(x, x2, x4, x8, S));
 }
 
 /* sin and cos of phi = 2 pi u, u in [0, 1): of b = pi u - pi/2 in

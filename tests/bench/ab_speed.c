@@ -1,6 +1,8 @@
 /* ab_speed.c - two builds of libtsbrdf side by side in one process: the
- * public entry points tsb_eval (pair by pair), tsb_eval_n, tsb_sample_dir
- * (sample by sample) and tsb_sample_dir_n of library A and of library B,
+ * public entry points tsb_eval (pair by pair), tsb_eval_n, tsb_eval_soa
+ * (the same pairs as arrays of components; a library without it, from
+ * before fd4bf44, has that row left out), tsb_sample_dir (sample by
+ * sample) and tsb_sample_dir_n of library A and of library B,
  * each loaded by dlopen, on the same random pairs as batch_speed (both
  * directions uniform over the upper hemisphere) for paper-al and gold, one
  * thread. A program, not a test: it measures and asserts nothing.
@@ -28,6 +30,8 @@ typedef struct lib {
     tsb_status (*eval)(const tsb_model *, tsb_vec3, tsb_vec3, double *);
     tsb_status (*eval_n)(const tsb_model *, size_t, const tsb_vec3 *,
                          const tsb_vec3 *, double *);
+    tsb_status (*eval_soa)(const tsb_model *, size_t, const double *const[3],
+                           const double *const[3], double *const[3]); /* or NULL */
     tsb_status (*sample)(const tsb_model *, tsb_vec3, double, double, double,
                          tsb_vec3 *, double *, double *);
     tsb_status (*sample_n)(const tsb_model *, size_t, const tsb_vec3 *,
@@ -36,9 +40,14 @@ typedef struct lib {
 } lib;
 
 #define ROUNDS_MAX 99
-#define WHATS 4
+#define WHATS 5
 #define ROWS (2 * WHATS) /* what x material */
-static const char *whats[WHATS] = { "eval", "eval_n", "sample", "sample_n" };
+enum { EVAL, EVAL_N, EVAL_SOA, SAMPLE, SAMPLE_N };
+static const char *whats[WHATS] = { "eval", "eval_n", "eval_soa", "sample", "sample_n" };
+
+/* tsb_eval_soa's arrays: the pairs' components, and rho's channels */
+static const double *soa_i[3], *soa_o[3];
+static double *soa_rho[3];
 static const char *mats[2] = { "paper-al", "gold" };
 
 /* Loads the library at path into L; 0 and a message on stderr if it
@@ -65,6 +74,7 @@ static int load(const char *path, lib *L)
     *(void **)&init = dlsym(h, "tsb_model_init");
     *(void **)&L->eval = dlsym(h, "tsb_eval");
     *(void **)&L->eval_n = dlsym(h, "tsb_eval_n");
+    *(void **)&L->eval_soa = dlsym(h, "tsb_eval_soa");
     *(void **)&L->sample = dlsym(h, "tsb_sample_dir");
     *(void **)&L->sample_n = dlsym(h, "tsb_sample_dir_n");
     if (!find || !material || !init || !L->eval || !L->eval_n || !L->sample ||
@@ -84,7 +94,8 @@ static int load(const char *path, lib *L)
 }
 
 /* One timed run of row `what` of library L for material mi: millions per
- * second of CPU time; the checksum into *sink. */
+ * second of CPU time (0 for a row the library has no entry point for);
+ * the checksum into *sink. */
 static double run(const lib *L, int what, int mi, size_t n, const tsb_vec3 *wi,
                   const tsb_vec3 *wo, const double *u, tsb_vec3 *o, double *pdf,
                   double *rho, double *sink)
@@ -92,17 +103,25 @@ static double run(const lib *L, int what, int mi, size_t n, const tsb_vec3 *wi,
     const tsb_model *m = &L->model[mi];
     double sum = 0.0;
     stamp t0 = now(), t1;
-    if (what == 0) {
+    if (what == EVAL_SOA && !L->eval_soa) {
+        *sink = 0.0;
+        return 0.0;
+    }
+    if (what == EVAL) {
         for (size_t j = 0; j < n; ++j) {
             L->eval(m, wi[j], wo[j], rho + 3 * j);
             sum += rho[3 * j];
         }
         t1 = now();
-    } else if (what == 1) {
+    } else if (what == EVAL_N) {
         L->eval_n(m, n, wi, wo, rho);
         t1 = now(); /* the checksum after the call is not its time */
         for (size_t j = 0; j < n; ++j) sum += rho[3 * j];
-    } else if (what == 2) {
+    } else if (what == EVAL_SOA) {
+        L->eval_soa(m, n, soa_i, soa_o, soa_rho);
+        t1 = now();
+        for (size_t j = 0; j < n; ++j) sum += soa_rho[0][j];
+    } else if (what == SAMPLE) {
         for (size_t j = 0; j < n; ++j) {
             L->sample(m, wi[j], u[3 * j], u[3 * j + 1], u[3 * j + 2], o, pdf, rho);
             sum += rho[0] * o->z / *pdf;
@@ -134,11 +153,21 @@ int main(int argc, char **argv)
     double *u = malloc(3 * n * sizeof *u), *rho = malloc(3 * n * sizeof *rho);
     double *pdf = malloc(n * sizeof *pdf);
     if (!wi || !wo || !o || !u || !rho || !pdf) return 1;
+    double *comp[9];
+    for (int c = 0; c < 9; ++c)
+        if (!(comp[c] = malloc(n * sizeof **comp))) return 1;
     for (size_t j = 0; j < n; ++j) { /* batch_speed's pairs and u */
         wi[j] = dir();
         wo[j] = dir();
         wi[j].x *= length; wi[j].y *= length; wi[j].z *= length;
         u[3 * j] = unit(); u[3 * j + 1] = unit(); u[3 * j + 2] = unit();
+        comp[0][j] = wi[j].x; comp[1][j] = wi[j].y; comp[2][j] = wi[j].z;
+        comp[3][j] = wo[j].x; comp[4][j] = wo[j].y; comp[5][j] = wo[j].z;
+    }
+    for (int c = 0; c < 3; ++c) {
+        soa_i[c] = comp[c];
+        soa_o[c] = comp[3 + c];
+        soa_rho[c] = comp[6 + c];
     }
     static double rate[2][ROWS][ROUNDS_MAX], ratio[ROWS][ROUNDS_MAX];
     double sink[2][ROWS];
@@ -156,6 +185,11 @@ int main(int argc, char **argv)
     printf("%-8s %-9s %8s %8s %7s %15s  %s\n", "what", "material", "A M/s", "B M/s",
            "B/A", "B/A quartiles", "checksums A, B");
     for (int row = 0; row < ROWS; ++row) {
+        if (row % WHATS == EVAL_SOA && (!L[0].eval_soa || !L[1].eval_soa)) {
+            printf("%-8s %-9s (left out: %s has no tsb_eval_soa)\n", whats[row % WHATS],
+                   mats[row / WHATS], argv[L[0].eval_soa ? 2 : 1]);
+            continue;
+        }
         double a = median(rate[0][row], rounds), b = median(rate[1][row], rounds);
         double q = median(ratio[row], rounds); /* sorts ratio[row] */
         printf("%-8s %-9s %8.2f %8.2f %7.3f %7.3f..%-7.3f  %.9g, %.9g\n", whats[row % WHATS],
@@ -164,5 +198,6 @@ int main(int argc, char **argv)
                sink[0][row], sink[1][row]);
     }
     free(wi); free(wo); free(o); free(u); free(rho); free(pdf);
+    for (int c = 0; c < 9; ++c) free(comp[c]);
     return 0;
 }

@@ -171,9 +171,16 @@ TSB_FAST_INLINE int channels(const kconst *kc, int nb, kblock *b,
                        (v2 <= 1e300) & (x2 <= TSB_FAST_TOL * v2);
         b->ok[j] = ok | z;
         all &= ok | z;
-        o0[step * j] = z ? 0.0 : v0;
-        o1[step * j] = z ? 0.0 : v1;
-        o2[step * j] = z ? 0.0 : v2;
+        if (step == 3) { /* interleaved: one pointer, so that the
+                            vectorizer sees one group of stores */
+            o0[3 * j] = z ? 0.0 : v0;
+            o0[3 * j + 1] = z ? 0.0 : v1;
+            o0[3 * j + 2] = z ? 0.0 : v2;
+        } else {
+            o0[j] = z ? 0.0 : v0;
+            o1[j] = z ? 0.0 : v1;
+            o2[j] = z ? 0.0 : v2;
+        }
     }
     return all != 0;
 }

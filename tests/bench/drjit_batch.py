@@ -20,9 +20,9 @@ cannot drift), it times
     src/core/fresnel.c, rho = rho_d + s F G D / (cos psi cos th), once per
     distinct (n, k) for F; also with alpha = atan2(|h_xy|, h_z).
 After a warm-up, every evaluator runs once in each of ROUNDS (11) rounds, back to
-back (which goes first rotating), so that the ratios are taken within a
-round: on a shared machine the rates drift by tens of per cent from one
-minute to the next. A Dr.Jit call includes tracing the expression,
+back (which goes first rotating; each timed call right after an untimed
+one of its own), so that the ratios are taken within a round: on a shared
+machine the rates drift by tens of per cent from one minute to the next. A Dr.Jit call includes tracing the expression,
 launching the kernel and waiting for it (drjit.eval + drjit.sync_thread);
 the first call, which compiles the kernel (or loads it from Dr.Jit's disk
 cache), is reported apart. It prints the medians over the rounds of
@@ -255,11 +255,15 @@ def rounds(fns, runs):
     to back in each of `runs` rounds (which goes first rotating), so that
     their ratios can be taken within a round: on a shared machine the rate
     drifts by tens of per cent between minutes, more than the ratios here.
+    Each timed call follows an untimed one of the same fn: the first call
+    after a Dr.Jit kernel ran up to 25% slower (caches, pages), and in a
+    rotation the same fn always follows the same other one.
     For each fn, a list of (wall, cpu), one per round."""
     out = [[] for _ in fns]
     for r in range(runs):
         for j in range(len(fns)):
             i = (j + r) % len(fns)
+            fns[i]()
             w0, c0 = time.perf_counter(), time.process_time()
             fns[i]()
             out[i].append((time.perf_counter() - w0, time.process_time() - c0))

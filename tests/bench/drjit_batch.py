@@ -255,9 +255,10 @@ def rounds(fns, runs):
     to back in each of `runs` rounds (which goes first rotating), so that
     their ratios can be taken within a round: on a shared machine the rate
     drifts by tens of per cent between minutes, more than the ratios here.
-    Each timed call follows an untimed one of the same fn: the first call
-    after a Dr.Jit kernel ran up to 25% slower (caches, pages), and in a
-    rotation the same fn always follows the same other one.
+    Each timed call follows an untimed one of the same fn: in a rotation
+    the same fn always follows the same other one, and which one it was
+    (a Dr.Jit kernel or not) moved tsb_eval_n's ratio to tsb_eval_soa from
+    0.76 to 0.98 on a Zen 5.
     For each fn, a list of (wall, cpu), one per round."""
     out = [[] for _ in fns]
     for r in range(runs):

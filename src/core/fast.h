@@ -69,6 +69,19 @@
  * at 5e-14, 0.04% and 0.08%, and tsb_eval_n for gold ran 23% faster. */
 #define TSB_FAST_TOL 5e-14
 
+/* p[0] + p[1] x + ... + p[10] x^10 by Estrin's scheme, given x^2, x^4 and
+ * x^8: pairs, then x^2, x^4, x^8. One chain of 5 steps where Horner's has
+ * 10: one pair at a time (tsb_eval, tsb_sample_dir) waits on its chains.
+ * For fdlibm's atan (tsb_fast_alpha) and the sampler's sin and cos
+ * (sample.h). */
+TSB_FAST_INLINE double tsb_fast_estrin10(double x, double x2, double x4, double x8,
+                                         const double p[11])
+{
+    return ((p[0] + x * p[1]) + x2 * (p[2] + x * p[3])) +
+           x4 * ((p[4] + x * p[5]) + x2 * (p[6] + x * p[7])) +
+           x8 * ((p[8] + x * p[9]) + x2 * p[10]);
+}
+
 /* alpha = atan2(y, x) for y >= 0, x > 0, within ~1 ulp, with one division
  * and no branches: the argument goes to |z| <= tan(pi/8) by
  *     y <= x tan(pi/8):       alpha = atan(y / x)
@@ -97,20 +110,20 @@ TSB_FAST_INLINE double tsb_fast_alpha(double y, double x)
     den = y <= t8 * x ? x : den;
     base_hi = y <= t8 * x ? 0.0 : base_hi;
     base_lo = y <= t8 * x ? 0.0 : base_lo;
-    /* fdlibm's polynomial, z - z w P(w) with w = z^2 and P of degree 10,
-     * by Estrin's scheme (pairs, then w^2, w^4, w^8) instead of fdlibm's
-     * two Horner chains. tsb_eval, one pair at a time, waits on its chain
-     * of operations: this made it 5-7% faster, and left tsb_eval_n where
-     * it was (+-2%; A/B in one process). */
+    /* fdlibm's polynomial, z - z w P(w) with w = z^2 and P of degree 10
+     * (fdlibm's aT[]), by Estrin's scheme instead of fdlibm's two Horner
+     * chains: tsb_eval 5-7% faster, tsb_eval_n where it was (+-2%; A/B in
+     * one process). */
+    static const double aT[11] = {
+        3.33333333333329318027e-01, -1.99999999998764832476e-01,
+        1.42857142725034663711e-01, -1.11111104054623557880e-01,
+        9.09088713343650656196e-02, -7.69187620504482999495e-02,
+        6.66107313738753120669e-02, -5.83357013379057348645e-02,
+        4.97687799461593236017e-02, -3.65315727442169155270e-02,
+        1.62858201153657823623e-02
+    };
     double z = num / den, w = z * z, w2 = w * w, w4 = w2 * w2, w8 = w4 * w4;
-    double p01 = 3.33333333333329318027e-01 + w * -1.99999999998764832476e-01;
-    double p23 = 1.42857142725034663711e-01 + w * -1.11111104054623557880e-01;
-    double p45 = 9.09088713343650656196e-02 + w * -7.69187620504482999495e-02;
-    double p67 = 6.66107313738753120669e-02 + w * -5.83357013379057348645e-02;
-    double p89 = 4.97687799461593236017e-02 + w * -3.65315727442169155270e-02;
-    double q03 = p01 + w2 * p23, q47 = p45 + w2 * p67;
-    double q8a = p89 + w2 * 1.62858201153657823623e-02;
-    double P = (q03 + w4 * q47) + w8 * q8a;
+    double P = tsb_fast_estrin10(w, w2, w4, w8, aT);
     return base_hi + (base_lo + (z - (z * w) * P));
 }
 

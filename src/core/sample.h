@@ -80,20 +80,9 @@ TSB_FAST_INLINE double lobe_weight(const lobe_model *lm, double cos_i)
 /* sin a and cos a for |a| <= pi/2 by their Taylor series to a^23 and a^22
  * (the first term left out is below 2e-17 there): the range needs none of
  * libm's argument reduction, and the two sincos calls were 15% of a
- * sample. By Estrin's scheme, as fast.h's polynomials: a chain of 6 steps
- * instead of Horner's 12, tsb_sample_dir 3% faster for paper-al (A/B in
- * one process, Zen 5), within 3.1 ulp of sin and 3.5 2^-53 of cos
- * (Horner's: 2.8 and 2.1). */
-/* p[0] + p[1] x + ... + p[10] x^10 by Estrin's scheme, given x^2, x^4
- * and x^8: pairs, then x^2, x^4, x^8 (fast.h's order). */
-TSB_FAST_INLINE double estrin10(double x, double x2, double x4, double x8,
-                                const double p[11])
-{
-    return ((p[0] + x * p[1]) + x2 * (p[2] + x * p[3])) +
-           x4 * ((p[4] + x * p[5]) + x2 * (p[6] + x * p[7])) +
-           x8 * ((p[8] + x * p[9]) + x2 * p[10]);
-}
-
+ * sample. By Estrin's scheme (tsb_fast_estrin10): tsb_sample_dir 3%
+ * faster for paper-al than by Horner's (A/B in one process, Zen 5),
+ * within 3.1 ulp of sin and 3.5 2^-53 of cos (Horner's: 2.8 and 2.1). */
 TSB_FAST_INLINE void sincos_half(double a, double *s, double *c)
 {
     /* the terms from x = a^2 on, over x: cos = 1 + x C(x), sin = a (1 + x S(x)) */
@@ -110,8 +99,8 @@ TSB_FAST_INLINE void sincos_half(double a, double *s, double *c)
         -1.0 / 2.585201673888498e22
     };
     double x = a * a, x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
-    *c = 1.0 + x * estrin10(x, x2, x4, x8, C);
-    *s = a + a * (x * estrin10(x, x2, x4, x8, S));
+    *c = 1.0 + x * tsb_fast_estrin10(x, x2, x4, x8, C);
+    *s = a + a * (x * tsb_fast_estrin10(x, x2, x4, x8, S));
 }
 
 /* sin and cos of phi = 2 pi u, u in [0, 1): of b = pi u - pi/2 in

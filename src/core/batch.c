@@ -120,14 +120,17 @@ typedef struct kio {
 } kio;
 
 /* The channels of the block's pairs from their geometry in b: F for each
- * distinct (n, k), then rho_d + s F D q of the three channels into
- * rho[c][step j] (the caller's layout: step 3 for tsb_vec3's interleaved
- * channels, 1 for arrays of them; a constant where inlined), and b->ok[j] 1 where the fast path held (or the pair is
- * below the horizon: rho 0). Returns 1 when it held for every pair, so
+ * distinct (n, k), then rho_d + s F D q of the three channels in the
+ * caller's layout (soa, a constant where inlined): rho[c][j] for arrays of
+ * channels, rho[0][3 j + c] for tsb_vec3's interleaved ones (through the
+ * one pointer: written through rho[c] = rho[0] + c with a stride of 3,
+ * GCC 12 stored them element by element, and tsb_eval_n was 9% slower),
+ * and b->ok[j] 1 where the fast path held (or the pair is below the
+ * horizon: rho 0). Returns 1 when it held for every pair, so
  * that the caller looks for the others only in the few blocks that have
  * them (the scan of b->ok was 8% of tsb_eval_n). */
 TSB_FAST_INLINE int channels(const kconst *kc, int nb, kblock *b,
-                             double *const rho[TSB_CHANNELS], int step)
+                             double *const rho[TSB_CHANNELS], int soa)
 {
     for (int ch = 0; ch < TSB_CHANNELS; ++ch) {
         if (kc->src[ch] != ch) continue;
@@ -171,15 +174,14 @@ TSB_FAST_INLINE int channels(const kconst *kc, int nb, kblock *b,
                        (v2 <= 1e300) & (x2 <= TSB_FAST_TOL * v2);
         b->ok[j] = ok | z;
         all &= ok | z;
-        if (step == 3) { /* interleaved: one pointer, so that the
-                            vectorizer sees one group of stores */
-            o0[3 * j] = z ? 0.0 : v0;
-            o0[3 * j + 1] = z ? 0.0 : v1;
-            o0[3 * j + 2] = z ? 0.0 : v2;
-        } else {
+        if (soa) {
             o0[j] = z ? 0.0 : v0;
             o1[j] = z ? 0.0 : v1;
             o2[j] = z ? 0.0 : v2;
+        } else {
+            o0[3 * j] = z ? 0.0 : v0;
+            o0[3 * j + 1] = z ? 0.0 : v1;
+            o0[3 * j + 2] = z ? 0.0 : v2;
         }
     }
     return all != 0;
@@ -216,7 +218,7 @@ TSB_FAST_INLINE int kernel_body(const kconst *kc, int nb, const kio *io, int soa
             all &= geometry(kc, TSB_FAST_ANY, KPAIR(soa, j), b, j);
     }
     b->unit = all;
-    return channels(kc, nb, b, io->rho, soa ? 1 : 3);
+    return channels(kc, nb, b, io->rho, soa);
 }
 
 /* The first loop of a block of samples: w_i normalized, its checks, and
@@ -323,7 +325,7 @@ TSB_FAST_INLINE int sampler_body(const kconst *kc, const lobe_model *lm, int nb,
     TSB_SIMD
     for (int j = 0; j < nb; ++j) draw(masking, &l, u, wo, pdf, b, j);
     double *const out[TSB_CHANNELS] = { rho, rho + 1, rho + 2 };
-    return channels(kc, nb, b, out, 3);
+    return channels(kc, nb, b, out, 0);
 }
 
 /* The kernel's forms for each layout: kernel_aos_* (tsb_eval_n) and

@@ -19,11 +19,12 @@ cannot drift), it times
     form, equal to Table I), F the unpolarized conductor Fresnel of
     src/core/fresnel.c, rho = rho_d + s F G D / (cos psi cos th), once per
     distinct (n, k) for F; also with alpha = atan2(|h_xy|, h_z).
-After a warm-up, every evaluator runs once in each of ROUNDS (11) rounds, back to
-back (which goes first rotating; each timed call right after an untimed
-one of its own), so that the ratios are taken within a round: on a shared
-machine the rates drift by tens of per cent from one minute to the next. A Dr.Jit call includes tracing the expression,
-launching the kernel and waiting for it (drjit.eval + drjit.sync_thread);
+Every evaluator runs once in each of ROUNDS (11) rounds, back to back
+(which goes first rotating; each timed call right after an untimed one of
+its own), so that the ratios are taken within a round: on a shared
+machine the rates drift by tens of per cent from one minute to the next.
+A Dr.Jit call includes tracing the expression, launching the kernel and
+waiting for it (drjit.eval + drjit.sync_thread);
 the first call, which compiles the kernel (or loads it from Dr.Jit's disk
 cache), is reported apart. It prints the medians over the rounds of
 millions of evaluations per second of wall time and per second of process
@@ -418,7 +419,6 @@ def main(argv):
         dr.set_thread_count(1)
         t1 = rounds([f[1] for f in lib_fns] + dr_fns, runs)
         dr.set_thread_count(2)
-        dr_fns[0]()
         t2 = rounds([f[2] for f in lib_fns] + dr_fns, runs)
         for i, (what, _, _) in enumerate(lib_fns):
             rows.append((name, what, t1[i], t2[i], None, None, None,

@@ -173,13 +173,12 @@ TSB_FAST_INLINE tsb_status sample_body(const tsb_model *m, const tsb_vec3 *w_i,
         sample_facet(&l, i, u2, u3, o);
     else
         sample_cosine(u2, u3, o);
-    /* w_o as drawn (unit to rounding), and o its unit vector as tsb_pdf()
-     * takes it (near w_o = -w_i the density hangs on the last bits of o):
-     * so that pdf is tsb_pdf()'s but for its last bit, where GCC fuses the
-     * density's products differently here and there (1 ulp, in 8% of
-     * samples; the density out of line, shared, gave the same bits but
-     * cost 11% of a sample). w_o as drawn, not normalized once more: +4-6%
-     * (A/B in one process, Zen 5). */
+    /* w_o as drawn (unit to rounding; normalized once more it cost 4-6% of
+     * a sample), and o its unit vector as tsb_pdf() takes it, since near
+     * w_o = -w_i the density hangs on the last bits of o. pdf is then
+     * tsb_pdf()'s but for its last bit where GCC fuses the density's
+     * products differently in the two (1 ulp in 8% of samples; the density
+     * out of line and shared gave the same bits at 11% of a sample). */
     tsb_vec3 v = { o[0], o[1], o[2] };
     if (!tsb_fast_unit(v, o)) { /* cannot happen: |w_o| = 1 to rounding */
         v.x = v.y = o[0] = o[1] = 0.0;

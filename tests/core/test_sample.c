@@ -833,9 +833,11 @@ static void deterministic_and_finite(void **state)
                             for (int c = 0; c < 3; ++c)
                                 assert_true(r1[c] >= 0.0 && r1[c] <= DBL_MAX);
                             /* rho > 0 only where pdf > 0, and the pdf is
-                             * tsb_pdf's but for its last bit (the two fuse
-                             * the density's products apart: 1 ulp in 8% of
-                             * these; 8e-12 near w_o = -w_i, once) */
+                             * tsb_pdf's but for its last bit (the two entry
+                             * points fuse the density's products
+                             * differently: 1 ulp in 8% of these; before
+                             * they normalized w_o alike, 8e-12 near
+                             * w_o = -w_i) */
                             assert_int_equal(tsb_pdf(&m, wi, o1, &pp), TSB_OK);
                             assert_true(fabs(pp - p1) <= 4.5e-16 * pp);
                             if (o1.z < 0.0) assert_true(r1[0] == 0.0);

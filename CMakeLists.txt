@@ -64,6 +64,7 @@ set(TSB_CORE_SOURCES
   src/core/pair.c
   src/core/facets.c
   src/core/fresnel.c
+  src/core/fresnel_table.c
   src/core/masking.c
   src/core/model.c
   src/core/material.c
@@ -136,8 +137,15 @@ set(TSB_PUBLIC_OBJECTS $<TARGET_OBJECTS:tsbrdf_core> $<TARGET_OBJECTS:tsbrdf_io>
 add_library(tsbrdf SHARED ${TSB_PUBLIC_OBJECTS})
 add_library(tsbrdf_static STATIC ${TSB_PUBLIC_OBJECTS})
 set_target_properties(tsbrdf_static PROPERTIES OUTPUT_NAME tsbrdf)
+# Before 1.0 a minor version may change the ABI (0.2.0 made tsb_model
+# larger), so the soname carries it: libtsbrdf.so.0.2.
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(TSB_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+else()
+  set(TSB_SOVERSION ${PROJECT_VERSION_MAJOR})
+endif()
 set_target_properties(tsbrdf PROPERTIES VERSION ${PROJECT_VERSION}
-  SOVERSION ${PROJECT_VERSION_MAJOR}
+  SOVERSION ${TSB_SOVERSION}
   LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/tsbrdf.map)
 target_link_options(tsbrdf PRIVATE
   "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/tsbrdf.map")
@@ -223,9 +231,15 @@ install(EXPORT tsbrdfTargets NAMESPACE tsbrdf:: DESTINATION ${TSB_CMAKE_DIR})
 configure_package_config_file(src/cmake/tsbrdfConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/tsbrdfConfig.cmake
   INSTALL_DESTINATION ${TSB_CMAKE_DIR})
+# as the soname: before 1.0 a package of another minor version does not do
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(TSB_COMPATIBILITY SameMinorVersion)
+else()
+  set(TSB_COMPATIBILITY SameMajorVersion)
+endif()
 write_basic_package_version_file(
   ${CMAKE_CURRENT_BINARY_DIR}/tsbrdfConfigVersion.cmake
-  COMPATIBILITY SameMajorVersion)
+  COMPATIBILITY ${TSB_COMPATIBILITY})
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tsbrdfConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/tsbrdfConfigVersion.cmake
   DESTINATION ${TSB_CMAKE_DIR})

@@ -77,11 +77,11 @@ extern "C" {
 /* Version. CMake reads these three macros from this file.             */
 /* ------------------------------------------------------------------ */
 #define TSB_VERSION_MAJOR 0
-#define TSB_VERSION_MINOR 1
+#define TSB_VERSION_MINOR 2
 #define TSB_VERSION_PATCH 0
-#define TSB_VERSION_STRING "0.1.0"
+#define TSB_VERSION_STRING "0.2.0"
 
-/* The library's version string ("0.1.0"); never NULL. */
+/* The library's version string ("0.2.0"); never NULL. */
 TSB_API const char *tsb_version(void);
 
 /* ------------------------------------------------------------------ */
@@ -308,15 +308,58 @@ TSB_API tsb_status tsb_preset_material(const tsb_preset *preset, tsb_material *m
 /* ------------------------------------------------------------------ */
 /* The model: a checked material ready to evaluate.                     */
 /* ------------------------------------------------------------------ */
+/* F(psi', n - ik) of one channel as polynomials in cos psi' over
+ * [TSB_FRESNEL_LO, 1]: what tsb_eval() and tsb_sample_dir() take for F
+ * along their fast path instead of the formula's two square roots and a
+ * division (fitted by tsb_model_init(); prepared data, which only the
+ * library reads). Piece j covers 1/TSB_FRESNEL_SUB of a binade of cos psi'
+ * and holds its centre, the inverse of its width and TSB_FRESNEL_TERMS
+ * coefficients. */
+#define TSB_FRESNEL_LO 0.05
+#define TSB_FRESNEL_SUB_BITS 2
+#define TSB_FRESNEL_SUB (1 << TSB_FRESNEL_SUB_BITS)
+#define TSB_FRESNEL_TERMS 12
+#define TSB_FRESNEL_PIECES (TSB_FRESNEL_SUB * 5)
+typedef struct tsb_fresnel_table {
+    double n, k;        /* the index it was fitted for                      */
+    double err;         /* bound on its relative difference from
+                           tsb_fresnel(); 0 when there is no table          */
+    double piece[TSB_FRESNEL_PIECES][TSB_FRESNEL_TERMS + 2];
+} tsb_fresnel_table;
+
+/* What tsb_sample_dir() and tsb_pdf() need of the model apart from w_i
+ * (sample.c): which lobes are on, the constants of their weights and of
+ * the facet lobe's proposal; prepared by tsb_model_init(). */
+typedef struct tsb_lobes {
+    int spec;      /* the facet lobe is on: some s > 0                      */
+    int diff;      /* the cosine lobe is on: diffuse on and some rho_d > 0  */
+    int fresnel;   /* Schlick's F in the facet lobe's weight                */
+    double ws0;    /* 4 Z mean(s): the facet lobe's albedo before F         */
+    double wd;     /* pi mean(rho_d): the cosine lobe's                     */
+    double F0;     /* Schlick's F0 of the mean index                        */
+    double k2;     /* k^2, k = c 180 / pi per radian (0 when c = 0)          */
+    double T;      /* 1 - exp(-K), K = k^2 (pi/2)^2: the proposal's mass     */
+    double KT;     /* K / T (1 when c = 0)                                  */
+} tsb_lobes;
+
+/* Made by tsb_model_init() and only read after: a model whose fields are
+ * changed afterwards is not one tsb_model_init() made (make a new one).
+ * The evaluators and the one-pair sampler trust its values (a stale Fresnel
+ * table they notice and pass by); the batch functions, the bakers and the
+ * writers check them. About 7 KB; a copy of a model is a model. Its size
+ * is part of the ABI (0.2.0 added lobes and fresnel). */
 typedef struct tsb_model {
     tsb_material mat;   /* a copy of the material                           */
     tsb_path path;      /* how G / (cos psi cos th) is computed             */
     double norm;        /* Z = tsb_facet_norm(mat.c)                        */
     int fresnel_src[TSB_CHANNELS]; /* channel whose F this channel reuses   */
+    tsb_lobes lobes;    /* the sampler's lobes                              */
+    tsb_fresnel_table fresnel[TSB_CHANNELS]; /* per channel that is its own
+                                                fresnel_src                 */
 } tsb_model;
 
 /* Checks the material and prepares the model. TSB_ERR_RANGE for an invalid
- * material or path. */
+ * material or path. About 0.1 ms (the Fresnel tables). */
 TSB_API tsb_status tsb_model_init(tsb_model *model, const tsb_material *material,
                           tsb_path path);
 
@@ -344,8 +387,9 @@ TSB_API tsb_status tsb_eval_terms(const tsb_model *model, const tsb_pair *pair,
                           tsb_terms *terms);
 
 /* rho (1/sr) for two directions (normalized internally). Along the vector
- * path most pairs take a fast path (some 7 divisions and square roots and
- * no hypot) that carries a bound on its difference from the careful path
+ * path most pairs take a fast path (some 4 divisions and square roots, no
+ * hypot, and F from the model's table: tsb_fresnel_table) that carries a
+ * bound on its difference from the careful path
  * (tsb_eval_deg's and the bakers' arithmetic, which holds its digits to the
  * horizon); a pair whose bound exceeds 5e-14 relative, or that lies near
  * the horizon, near w_i = -w_o or at the ends of the range, is evaluated
@@ -409,7 +453,9 @@ TSB_API tsb_status tsb_albedo_deg(const tsb_model *model, double psi_deg, int sa
  * rho = 0 (weight 0: the renderer counts it as absorbed).
  * Errors (w_o = 0, pdf = 0, rho = 0): TSB_ERR_NULL, TSB_ERR_DIRECTION for
  * a zero or non-finite w_i, TSB_ERR_RANGE for w_i at or below the horizon,
- * a u outside [0, 1] or NaN, or a model tsb_model_init() did not make.
+ * a u outside [0, 1] or NaN, or a model whose path or fresnel_src
+ * tsb_model_init() could not have made (its values it trusts, as
+ * tsb_eval() does: see tsb_model).
  * tsb_eval()'s statuses pass through with the sample set: TSB_ERR_OVERFLOW
  * (DBL_MAX in a channel), TSB_ERR_DIVERGENT (masking off and w_o exactly
  * on the horizon; rho = 0). */
@@ -422,7 +468,7 @@ TSB_API tsb_status tsb_sample_dir(const tsb_model *model, tsb_vec3 w_i, double u
  * It integrates to 1 over the sphere; the part below the horizon is the
  * probability of a weight-0 sample. Errors (pdf = 0): TSB_ERR_NULL,
  * TSB_ERR_DIRECTION (a zero or non-finite vector), TSB_ERR_RANGE (w_i at
- * or below the horizon, or a model tsb_model_init() did not make). */
+ * or below the horizon, or a model as tsb_sample_dir() refuses). */
 TSB_API tsb_status tsb_pdf(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
                            double *pdf);
 

@@ -496,7 +496,7 @@ tsb_status tsb_sample_dir_n(const tsb_model *model, size_t n, const tsb_vec3 *w_
     sampler_fn sampler = samplers[form_pick()];
     if (vector) {
         kconst_of(model, &kc);
-        lobe_model_of(model, &lm);
+        lm = model->lobes;
         /* c = 0 (D = 1, alpha uniform in sqrt) and no facet lobe: one at a
          * time */
         vector = lm.k2 > 0.0 && lm.spec;

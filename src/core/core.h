@@ -81,6 +81,11 @@ int tsb_model_combine(const tsb_model *m, const double F[TSB_CHANNELS],
 tsb_status tsb_eval_careful(const tsb_model *model, tsb_vec3 w_i, tsb_vec3 w_o,
                             double rho[TSB_CHANNELS]);
 
+/* fresnel_table.c: fits t to F(psi', n - ik) (tsb_fresnel) on [TSB_FRESNEL_LO,
+ * 1] with its bound; 1 when the bound is small enough for the fast path
+ * (t->err > 0), else 0 (t->err = 0: no table). */
+int tsb_fresnel_table_fit(double n, double k, tsb_fresnel_table *t);
+
 /* sample.c: tsb_pdf() times scale, the same code (scale 1 is tsb_pdf);
  * the tests' hook for a deliberately wrong density. */
 tsb_status tsb_sample_pdf_scaled(const tsb_model *m, tsb_vec3 w_i, tsb_vec3 w_o,

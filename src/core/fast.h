@@ -60,6 +60,22 @@
 #define TSB_FMA_FORM __attribute__((target("fma"), optimize("fp-contract=fast")))
 #endif
 
+/* 1 when what the one-pair sampler indexes by is as tsb_model_init()
+ * makes it: the path, and each channel's fresnel_src a channel at or
+ * before it that is its own source. The values it trusts, as tsb_eval
+ * does: checked as tsb_model_check does (one & of comparisons, no
+ * branch), they took 12% of a sample (A/B in one process, Zen 5). */
+TSB_FAST_INLINE int tsb_model_indices_ok(const tsb_model *m)
+{
+    int ok = (m->path == TSB_PATH_VECTOR) | (m->path == TSB_PATH_PAPER);
+    for (int c = 0; c < TSB_CHANNELS; ++c)
+        ok &= (unsigned)m->fresnel_src[c] <= (unsigned)c;
+    if (!ok) return 0;
+    for (int c = 0; c < TSB_CHANNELS; ++c)
+        if (m->fresnel_src[m->fresnel_src[c]] != m->fresnel_src[c]) return 0;
+    return 1;
+}
+
 /* A pair whose fast value may differ from the careful one by more than
  * this (relative, per channel) goes the careful way. tsb_eval_n()
  * promises 1e-13; the tests hold both paths to it on 10^6 random pairs and
@@ -402,8 +418,52 @@ TSB_FAST_INLINE double tsb_fast_fresnel(double c, double n, double k, double *er
     return P >= 1e-30 ? Ns * (Dp + Np) / (2.0 * Ds * Dp) : 1.0;
 }
 
+/* F of a channel from its table (fresnel_table.c) for c = cos psi' in
+ * [TSB_FRESNEL_LO, 1] (above 1 taken as 1): the piece from c's exponent
+ * and its first TSB_FRESNEL_SUB_BITS bits of mantissa (c = 1 in the last
+ * piece), x = (c - centre) / width in [-1/2, 1/2] exactly (c and the
+ * centre are within a factor 2, and the width is a power of 2), and the
+ * piece's polynomial in x by Estrin's scheme. No square root, no
+ * division: for one pair at a time, where the formula's chain of two
+ * square roots and a division is what tsb_eval waits on. */
+#define TSB_FRESNEL_J0 (0x3faull << TSB_FRESNEL_SUB_BITS) /* 2^-5's piece */
+TSB_FAST_INLINE double tsb_fast_fresnel_table(const tsb_fresnel_table *t, double c)
+{
+    c = c < 1.0 ? c : 1.0;
+    unsigned long long bits;
+    memcpy(&bits, &c, sizeof bits);
+    int j = (int)((bits >> (52 - TSB_FRESNEL_SUB_BITS)) - TSB_FRESNEL_J0);
+    j = j < TSB_FRESNEL_PIECES - 1 ? j : TSB_FRESNEL_PIECES - 1;
+    const double *r = t->piece[j], *p = r + 2;
+    double x = (c - r[0]) * r[1], x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
+#if TSB_FRESNEL_TERMS == 10
+    return ((p[0] + x * p[1]) + x2 * (p[2] + x * p[3])) +
+           x4 * ((p[4] + x * p[5]) + x2 * (p[6] + x * p[7])) +
+           x8 * (p[8] + x * p[9]);
+#elif TSB_FRESNEL_TERMS == 12
+    return ((p[0] + x * p[1]) + x2 * (p[2] + x * p[3])) +
+           x4 * ((p[4] + x * p[5]) + x2 * (p[6] + x * p[7])) +
+           x8 * ((p[8] + x * p[9]) + x2 * (p[10] + x * p[11]));
+#elif TSB_FRESNEL_TERMS == 8
+    return ((p[0] + x * p[1]) + x2 * (p[2] + x * p[3])) +
+           x4 * ((p[4] + x * p[5]) + x2 * (p[6] + x * p[7]));
+#else
+#error "tsb_fast_fresnel_table is written for 8, 10 or 12 terms"
+#endif
+}
+
+/* 1 when channel table t holds for (n, k) at c: fitted for this index (a
+ * model changed after tsb_model_init has a table of another) and c in its
+ * range. */
+TSB_FAST_INLINE int tsb_fast_table_holds(const tsb_fresnel_table *t, double n,
+                                         double k, double c)
+{
+    return t->err > 0.0 && t->n == n && t->k == k && c >= TSB_FRESNEL_LO;
+}
+
 /* The channels of the fast path: rho = rho_d + s F D q from cos psi', D q
- * and the bound err on D q, each distinct (n, k) once. 1 when every
+ * and the bound err on D q, each distinct (n, k) once, F from the channel's
+ * table where it has one, else by tsb_fast_fresnel. 1 when every
  * channel's bound stays within TSB_FAST_TOL (rho set), else 0: the careful
  * way. For one pair at a time (tsb_eval, tsb_sample_dir). */
 TSB_FAST_INLINE int tsb_fast_channels(const tsb_model *m, double cos_d, double dq,
@@ -420,6 +480,9 @@ TSB_FAST_INLINE int tsb_fast_channels(const tsb_model *m, double cos_d, double d
         } else if (!(eff & TSB_EFFECT_FRESNEL) || (n == 1.0 && k == 0.0)) {
             F[c] = (eff & TSB_EFFECT_FRESNEL) ? 0.0 : 1.0;
             ef[c] = 0.0;
+        } else if (tsb_fast_table_holds(&m->fresnel[c], n, k, cos_d)) {
+            F[c] = tsb_fast_fresnel_table(&m->fresnel[c], cos_d);
+            ef[c] = m->fresnel[c].err;
         } else if (tsb_fast_fresnel_ok(n, k)) {
             F[c] = tsb_fast_fresnel(cos_d, n, k, &ef[c]);
         } else {

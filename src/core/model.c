@@ -10,6 +10,7 @@
  *     G = min(1, m lo)  =>  q = 1 / (lo hi) if m lo >= 1, else m / hi. */
 #include "core.h"
 #include "fast.h"
+#include "sample.h"
 
 #include <float.h>
 #include <math.h>
@@ -35,20 +36,18 @@ tsb_status tsb_model_init(tsb_model *model, const tsb_material *material,
                 break;
             }
         }
+        /* the fast path's table of F, for each distinct index that reflects */
+        if (model->fresnel_src[c] == c && (material->effects & TSB_EFFECT_FRESNEL))
+            tsb_fresnel_table_fit(material->n[c], material->k[c], &model->fresnel[c]);
     }
+    lobe_model_of(model, &model->lobes);
     return TSB_OK;
 }
 
 tsb_status tsb_model_check(const tsb_model *m)
 {
     if (tsb_material_check(&m->mat) != TSB_OK) return TSB_ERR_RANGE;
-    if (m->path != TSB_PATH_VECTOR && m->path != TSB_PATH_PAPER)
-        return TSB_ERR_RANGE;
-    for (int c = 0; c < TSB_CHANNELS; ++c) {
-        int s = m->fresnel_src[c];
-        if (s < 0 || s > c || m->fresnel_src[s] != s) return TSB_ERR_RANGE;
-    }
-    return TSB_OK;
+    return tsb_model_indices_ok(m) ? TSB_OK : TSB_ERR_RANGE;
 }
 
 double tsb_model_q(const tsb_model *m, const tsb_pair *p, int *divergent)

@@ -48,7 +48,7 @@ typedef struct lobes {
 
 TSB_FAST_INLINE void lobes_of(const tsb_model *m, double cos_i, lobes *l)
 {
-    lobe_model_of(m, &l->m);
+    l->m = m->lobes;
     l->p_spec = lobe_weight(&l->m, cos_i);
 }
 
@@ -143,7 +143,7 @@ TSB_FAST_INLINE tsb_status pdf_body(const tsb_model *m, const tsb_vec3 *w_i,
 {
     if (!m || !pdf) return TSB_ERR_NULL;
     *pdf = 0.0;
-    if (tsb_model_check(m) != TSB_OK) return TSB_ERR_RANGE;
+    if (!tsb_model_indices_ok(m)) return TSB_ERR_RANGE;
     double i[3], o[3];
     if (!tsb_fast_unit(*w_i, i) || !tsb_fast_unit(*w_o, o)) return TSB_ERR_DIRECTION;
     if (!(i[2] > 0.0)) return TSB_ERR_RANGE;
@@ -161,7 +161,7 @@ TSB_FAST_INLINE tsb_status sample_body(const tsb_model *m, const tsb_vec3 *w_i,
     w_o->x = w_o->y = w_o->z = 0.0;
     *pdf = 0.0;
     rho[0] = rho[1] = rho[2] = 0.0;
-    if (tsb_model_check(m) != TSB_OK) return TSB_ERR_RANGE;
+    if (!tsb_model_indices_ok(m)) return TSB_ERR_RANGE;
     double i[3], o[3];
     if (!tsb_fast_unit(*w_i, i)) return TSB_ERR_DIRECTION;
     if (!(i[2] > 0.0)) return TSB_ERR_RANGE;

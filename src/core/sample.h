@@ -12,16 +12,10 @@
 
 #include <math.h>
 
-/* What the lobe weights need of the model (its w_i-independent part). */
-typedef struct lobe_model {
-    int spec, diff, fresnel; /* facet lobe on; cosine lobe on; F in the weight */
-    double ws0;              /* 4 Z mean(s): the facet albedo before F          */
-    double wd;               /* pi mean(rho_d)                                  */
-    double F0;               /* Schlick's F0 of the mean index                  */
-    double k2;               /* k^2, per radian^2 (0: D = 1)                    */
-    double T;                /* 1 - exp(-K)                                     */
-    double KT;               /* K / T                                           */
-} lobe_model;
+/* What the lobe weights need of the model (its w_i-independent part):
+ * the model's lobes (tsbrdf.h), which tsb_model_init() fills by
+ * lobe_model_of once, so that no sample pays for its exp and divisions. */
+typedef tsb_lobes lobe_model;
 
 TSB_FAST_INLINE void lobe_model_of(const tsb_model *m, lobe_model *lm)
 {

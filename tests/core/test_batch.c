@@ -240,6 +240,76 @@ static void fast_parts(void **state)
     printf("tsb_fast_fresnel vs tsb_fresnel: worst %.3g of its bound\n", worst);
 }
 
+/* The model's tables of F (fresnel_table.c): every preset's channels have
+ * one; each table stays within its bound of tsb_fresnel on 2 10^5 points
+ * of its range (the ends of every piece among them) for the indices of
+ * fresnel_edges and 200 random ones; an index whose F has a branch point
+ * on the range (a dielectric with n < 1) has none; and a model whose
+ * index was changed after tsb_model_init does not take its old table. */
+static void fresnel_tables(void **state)
+{
+    (void)state;
+    for (size_t p = 0; p < tsb_preset_count(); ++p) {
+        tsb_model m;
+        model_of(&m, tsb_preset_at(p)->name, -1.0, TSB_EFFECTS_ALL);
+        for (int c = 0; c < TSB_CHANNELS; ++c) {
+            const tsb_fresnel_table *t = &m.fresnel[m.fresnel_src[c]];
+            assert_true(t->err > 0.0 && t->err <= 1e-14);
+            assert_true(t->n == m.mat.n[c] && t->k == m.mat.k[c]);
+        }
+    }
+    double nk[220][2] = {
+        { 0.769, 6.078 }, { 0.156, 3.602 }, { 1.7455, 0.0 }, { 1.5, 0.0 },
+        { 1.0 + 1e-9, 0.0 }, { 1.0, 1e-6 }, { 1e6, 1e6 }, { 1e-6, 1e6 },
+        { 3.0, 0.01 }, { 1e6, 0.0 }, { 0.5, 0.0 }, { 0.5, 1e-8 },
+        { 1e-3, 0.0 }, { 2.0, 1e-60 }, { 1.0 - 1e-9, 0.0 },
+    };
+    size_t count = 15, fitted = 0;
+    tsb_rng r = { 17 };
+    while (count < sizeof nk / sizeof nk[0]) { /* n in [1e-3, 1e6], k 0 or in [1e-4, 1e6] */
+        nk[count][0] = fmin(1e6, 1e-3 * pow(1e9, tsb_rng_unit(&r)));
+        nk[count][1] = tsb_rng_unit(&r) < 0.2 ? 0.0 : fmin(1e6, 1e-4 * pow(1e10, tsb_rng_unit(&r)));
+        ++count;
+    }
+    double worst = 0.0;
+    for (size_t i = 0; i < count; ++i) {
+        tsb_fresnel_table t;
+        int ok = tsb_fresnel_table_fit(nk[i][0], nk[i][1], &t);
+        assert_int_equal(ok, t.err > 0.0);
+        if (!ok) continue;
+        ++fitted;
+        for (int j = 0; j < 200000; ++j) {
+            double c = j < TSB_FRESNEL_PIECES ? t.piece[j][0] - 0.5 / t.piece[j][1]
+                                              : TSB_FRESNEL_LO + (1.0 - TSB_FRESNEL_LO) * tsb_rng_unit(&r);
+            if (j == TSB_FRESNEL_PIECES) c = 1.0;
+            if (!(c >= TSB_FRESNEL_LO)) continue; /* a piece below the range */
+            double a = tsb_fresnel(c, nk[i][0], nk[i][1]), b = tsb_fast_fresnel_table(&t, c);
+            double e = a == b ? 0.0 : fabs(a - b) / a;
+            if (e > t.err) print_error("n %g k %g c %.17g: %.3g over its bound %.3g\n",
+                                       nk[i][0], nk[i][1], c, e, t.err);
+            assert_true(e <= t.err);
+            if (e / t.err > worst) worst = e / t.err;
+        }
+    }
+    printf("Fresnel tables of %zu of %zu indices: worst %.3g of the bound\n", fitted, count,
+           worst);
+    assert_true(fitted >= count / 2);
+    tsb_fresnel_table t;
+    assert_int_equal(tsb_fresnel_table_fit(0.5, 0.0, &t), 0);  /* critical at 60 deg */
+    assert_int_equal(tsb_fresnel_table_fit(0.9, 0.0, &t), 0);
+    assert_int_equal(tsb_fresnel_table_fit(1.0, 0.0, &t), 0);  /* F = 0 */
+    /* a changed index: tsb_eval by the formula, not the old table */
+    tsb_model m, changed;
+    model_of(&m, "gold", -1.0, TSB_EFFECTS_ALL);
+    changed = m;
+    for (int c = 0; c < TSB_CHANNELS; ++c) changed.mat.n[c] *= 1.5;
+    tsb_vec3 wi = { 0.3, 0.1, 0.9 }, wo = { -0.4, 0.2, 0.85 };
+    double a[3], b[3];
+    assert_int_equal(tsb_eval(&changed, wi, wo, a), TSB_OK);
+    assert_int_equal(tsb_eval_careful(&changed, wi, wo, b), TSB_OK);
+    assert_true(rel3(a, b) <= 1e-13);
+}
+
 /* Indices where the fast Fresnel form could lose digits (n near 1 with
  * k small, where a ~ cos psi'; a dielectric's critical angle, where
  * P = 0; n < 1; the ends of the range), on random pairs and on pairs whose
@@ -353,9 +423,13 @@ static void hard_cases(void **state)
         }
         assert_int_equal(tsb_eval_soa(&m, 1, i3, o3, r3), TSB_OK);
         tsb_vec3 v = { x, y, z };
-        double e[3];
-        assert_int_equal(tsb_eval(&m, v, v, e), TSB_OK);
+        double e[3], f[3];
+        /* tsb_eval_n's bits; tsb_eval's value (its F from the model's
+         * table, the batch's by the formula) */
+        assert_int_equal(tsb_eval_n(&m, 1, &v, &v, e), TSB_OK);
         assert_true(r[0] == e[0] && r[1] == e[1] && r[2] == e[2]);
+        assert_int_equal(tsb_eval(&m, v, v, f), TSB_OK);
+        for (int c = 0; c < 3; ++c) assert_true(fabs(r[c] - f[c]) <= 1e-13 * f[c]);
     }
     /* the paper path goes pair by pair through tsb_eval */
     tsb_material mat = m.mat;
@@ -484,6 +558,7 @@ int main(void)
         cmocka_unit_test(hard_cases),
         cmocka_unit_test(fast_parts),
         cmocka_unit_test(fresnel_edges),
+        cmocka_unit_test(fresnel_tables),
         cmocka_unit_test(sample_rho),
         cmocka_unit_test(sample_n),
     };

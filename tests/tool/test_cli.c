@@ -116,7 +116,7 @@ static void test_version(void **state)
     RUN(&r, "--version");
     assert_ok(&r);
     assert_string_equal(r.out, "tsbrdf " TSB_VERSION_STRING "\n");
-    assert_string_equal(r.out, "tsbrdf 0.1.0\n");
+    assert_string_equal(r.out, "tsbrdf 0.2.0\n");
     run_free(&r);
 }
 

@@ -338,6 +338,7 @@ typedef struct tsb_lobes {
     double wd;     /* pi mean(rho_d): the cosine lobe's                     */
     double F0;     /* Schlick's F0 of the mean index                        */
     double k2;     /* k^2, k = c 180 / pi per radian (0 when c = 0)          */
+    double inv_k;  /* 1 / k (0 when c = 0)                                  */
     double T;      /* 1 - exp(-K), K = k^2 (pi/2)^2: the proposal's mass     */
     double KT;     /* K / T (1 when c = 0)                                  */
 } tsb_lobes;
@@ -435,7 +436,9 @@ TSB_API tsb_status tsb_albedo_deg(const tsb_model *model, double psi_deg, int sa
  * it must point above the horizon, w_i.z > 0) from three numbers u1, u2, u3
  * uniform in [0, 1) (1 is accepted and taken as the largest double below
  * it). Gives the unit direction *w_o, its density *pdf per unit solid angle
- * of w_o (the value tsb_pdf() gives for it, within 1 ulp) and rho, the
+ * of w_o (the value tsb_pdf() gives for it to 1e-13 relative: a facet
+ * sample's density comes from the facet normal it drew, not from the
+ * rounded w_o) and rho, the
  * BRDF at the pair (tsb_eval()'s value to 1e-13 relative: the same fast
  * path, on the quantities the density already formed), so that a renderer
  * weights the sample by rho cos(th) / pdf. The same u give the same sample.

@@ -258,7 +258,7 @@ TSB_FAST_INLINE void draw(int masking, const lobe_model *lm, const double *u,
     double u1, u2, u3;
     fine &= unit_u(u[3 * j], &u1) & unit_u(u[3 * j + 1], &u2) & unit_u(u[3 * j + 2], &u3);
     double sa, ca, sp, cp, fx, fy, fz, cx, cy, cz;
-    sincos_half(facet_alpha(lm->k2, lm->T, u2, 0), &sa, &ca);
+    sincos_half(facet_alpha(lm, u2, 0), &sa, &ca);
     sincos_turn(u3, &sp, &cp);
     facet_dir(ix, iy, iz, sa, ca, sp, cp, &fx, &fy, &fz);
     cosine_dir(u2, sp, cp, &cx, &cy, &cz);

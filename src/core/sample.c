@@ -58,6 +58,7 @@ TSB_FAST_INLINE void lobes_of(const tsb_model *m, double cos_i, lobes *l)
 typedef struct pair_geom {
     int ok;
     double ss, sz, ls, alpha, D;
+    double err; /* added to fast.h's bound (from h: its sin and cos's few ulp) */
 } pair_geom;
 
 /* The density of the mixture at unit w_o (whole sphere), times scale (1,
@@ -91,6 +92,7 @@ TSB_FAST_INLINE double mixture_pdf(const lobes *l, const double i[3],
                 g->ls = ls;
                 g->alpha = alpha;
                 g->D = D;
+                g->err = 0.0;
             }
         }
     }
@@ -110,18 +112,71 @@ TSB_FAST_INLINE int rho_of_geom(const tsb_model *m, const lobes *l,
     double inv_ss;
     double q = tsb_fast_q(masking, i[2], o[2], g->sz, g->ss, &inv_ss);
     if (!(t2 < 600.0) || !(q < 1e290)) return 0;
-    double err = tsb_fast_err(l->m.k2, g->alpha, t2, g->ls * inv_ss);
+    double err = tsb_fast_err(l->m.k2, g->alpha, t2, g->ls * inv_ss) + g->err;
     return tsb_fast_channels(m, 0.5 * g->ls, g->D * q, err, rho);
 }
 
+/* The facet normal a sample drew: alpha, sin alpha, w_i . h. */
+typedef struct facet_draw {
+    double alpha, sa, d;
+} facet_draw;
+
 /* The facet lobe: h from (u2, u3), w_o its reflection of w_i. */
 TSB_FAST_INLINE void sample_facet(const lobes *l, const double i[3], double u2,
-                                  double u3, double o[3])
+                                  double u3, double o[3], facet_draw *f)
 {
     double sa, ca, sp, cp;
-    sincos_half(facet_alpha(l->m.k2, l->m.T, u2, 1), &sa, &ca);
+    f->alpha = facet_alpha(&l->m, u2, 1);
+    sincos_half(f->alpha, &sa, &ca);
     sincos_turn(u3, &sp, &cp);
-    facet_dir(i[0], i[1], i[2], sa, ca, sp, cp, &o[0], &o[1], &o[2]);
+    f->sa = sa;
+    f->d = facet_dir(i[0], i[1], i[2], sa, ca, sp, cp, &o[0], &o[1], &o[2]);
+}
+
+/* The mixture's density at the w_o a facet sample drew, from its h
+ * (facet_density_h), and the geometry of rho in *g, where that is
+ * well-conditioned: ad = |w_i . h| > 0.05 (fast.h's |w_i + w_o|^2 >
+ * 0.01) and k^2 alpha <= 30 ad, so that the density differs from
+ * tsb_pdf()'s at the rounded w_o by less than 7e-14 relative (D's slope
+ * 2 k^2 alpha times the angle by which the drawn h and the returned w_o
+ * differ: sin and cos's 7e-16, and w_o's rounding, 4e-16 / ad). 0 where
+ * not (the caller goes the general way). */
+TSB_FAST_INLINE int facet_pdf_h(const lobes *l, const double i[3], const double o[3],
+                                const facet_draw *f, double *pdf, pair_geom *g)
+{
+    double ad = fabs(f->d);
+    if (!(ad > 0.05) || !(l->m.k2 * f->alpha <= 30.0 * ad)) return 0;
+    double t2 = l->m.k2 * f->alpha * f->alpha, D = exp(-t2);
+    double ps = facet_density_h(l->m.KT, f->alpha, f->sa, D, ad);
+    double pd = l->p_spec < 1.0 && o[2] > 0.0 ? o[2] / TSB_PI : 0.0;
+    *pdf = l->p_spec * ps + (1.0 - l->p_spec) * pd;
+    g->ok = i[2] > 1e-100 && o[2] > 1e-100;
+    g->ss = 4.0 * ad * ad;
+    g->sz = i[2] + o[2];
+    g->ls = 2.0 * ad;
+    g->alpha = f->alpha;
+    g->D = D;
+    g->err = 1.6e-15 * l->m.k2 * f->alpha; /* h's angle, 7e-16 off alpha */
+    return 1;
+}
+
+/* The mixture's density at any w_o drawn, the general way: w_o as drawn
+ * (unit to rounding; normalized once more it cost 4-6% of a sample) into
+ * *w_o, and o made its unit vector as tsb_pdf() takes it, since near w_o =
+ * -w_i the density hangs on the last bits of o. pdf is then tsb_pdf()'s
+ * but for its last bit where GCC fuses the density's products differently
+ * in the two (1 ulp in 8% of samples; the density out of line and shared
+ * gave the same bits at 11% of a sample). */
+TSB_FAST_INLINE void general_pdf(const lobes *l, const double i[3], double o[3],
+                                 tsb_vec3 *w_o, double *pdf, pair_geom *g)
+{
+    tsb_vec3 v = { o[0], o[1], o[2] };
+    if (!tsb_fast_unit(v, o)) { /* cannot happen: |w_o| = 1 to rounding */
+        v.x = v.y = o[0] = o[1] = 0.0;
+        v.z = o[2] = 1.0;
+    }
+    *w_o = v;
+    *pdf = mixture_pdf(l, i, o, g);
 }
 
 /* The cosine lobe. */
@@ -169,24 +224,21 @@ TSB_FAST_INLINE tsb_status sample_body(const tsb_model *m, const tsb_vec3 *w_i,
         return TSB_ERR_RANGE;
     lobes l;
     lobes_of(m, i[2], &l);
-    if (u1 < l.p_spec)
-        sample_facet(&l, i, u2, u3, o);
+    facet_draw f;
+    int facet = u1 < l.p_spec;
+    if (facet)
+        sample_facet(&l, i, u2, u3, o, &f);
     else
         sample_cosine(u2, u3, o);
-    /* w_o as drawn (unit to rounding; normalized once more it cost 4-6% of
-     * a sample), and o its unit vector as tsb_pdf() takes it, since near
-     * w_o = -w_i the density hangs on the last bits of o. pdf is then
-     * tsb_pdf()'s but for its last bit where GCC fuses the density's
-     * products differently in the two (1 ulp in 8% of samples; the density
-     * out of line and shared gave the same bits at 11% of a sample). */
-    tsb_vec3 v = { o[0], o[1], o[2] };
-    if (!tsb_fast_unit(v, o)) { /* cannot happen: |w_o| = 1 to rounding */
-        v.x = v.y = o[0] = o[1] = 0.0;
-        v.z = o[2] = 1.0;
+    pair_geom g = { 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+    if (facet && facet_pdf_h(&l, i, o, &f, pdf, &g)) {
+        /* w_o as drawn, and pdf and rho from its h */
+        w_o->x = o[0];
+        w_o->y = o[1];
+        w_o->z = o[2];
+    } else {
+        general_pdf(&l, i, o, w_o, pdf, &g);
     }
-    *w_o = v;
-    pair_geom g;
-    *pdf = mixture_pdf(&l, i, o, &g);
     if (!(o[2] >= 0.0)) return TSB_OK; /* below the horizon: rho = 0 */
     if (rho_of_geom(m, &l, i, o, &g, rho)) return TSB_OK;
     /* the caller's w_i, not its unit vector here: near w_i = -w_o the

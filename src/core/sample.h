@@ -39,12 +39,14 @@ TSB_FAST_INLINE void lobe_model_of(const tsb_model *m, lobe_model *lm)
     double kr = m->mat.c / TSB_DEG;
     double K = kr * kr * (0.25 * TSB_PI * TSB_PI);
     lm->k2 = kr * kr;
+    lm->inv_k = 1.0 / kr;
     if (K > 0.0) {
         /* 1 - exp(-K) loses nothing for K > 1 and costs less than expm1 */
         lm->T = K > 1.0 ? 1.0 - exp(-K) : -expm1(-K);
         lm->KT = K / lm->T;
     } else {
         lm->k2 = 0.0;
+        lm->inv_k = 0.0;
         lm->T = 0.0;
         lm->KT = 1.0;
     }
@@ -111,12 +113,14 @@ TSB_FAST_INLINE void sincos_turn(double u, double *s, double *c)
 
 /* The facet normal's alpha from u2 (the closed-form inverse of its CDF).
  * The vector form (single = 0) is for k2 > 0 only. */
-TSB_FAST_INLINE double facet_alpha(double k2, double T, double u2, int single)
+TSB_FAST_INLINE double facet_alpha(const lobe_model *lm, double u2, int single)
 {
     double alpha;
-    if (!single || k2 > 0.0) {
-        double x = -u2 * T;
-        alpha = sqrt(-(single ? log1p(x) : tsb_fast_log1p(x)) / k2);
+    if (!single || lm->k2 > 0.0) {
+        double x = -u2 * lm->T;
+        /* times 1 / k, not a division by k^2 under the root: one pair at a
+         * time waits on this chain */
+        alpha = sqrt(-(single ? log1p(x) : tsb_fast_log1p(x))) * lm->inv_k;
     } else {
         alpha = 0.5 * TSB_PI * sqrt(u2);
     }
@@ -125,8 +129,8 @@ TSB_FAST_INLINE double facet_alpha(double k2, double T, double u2, int single)
 
 /* The facet lobe's w_o: the mirror of w_i about h = (sin alpha cos phi,
  * sin alpha sin phi, cos alpha). Components apart, so that the batch loop
- * vectorizes. */
-TSB_FAST_INLINE void facet_dir(double ix, double iy, double iz, double sa,
+ * vectorizes. Returns w_i . h. */
+TSB_FAST_INLINE double facet_dir(double ix, double iy, double iz, double sa,
                                double ca, double sp, double cp, double *ox,
                                double *oy, double *oz)
 {
@@ -135,6 +139,7 @@ TSB_FAST_INLINE void facet_dir(double ix, double iy, double iz, double sa,
     *ox = 2.0 * d * hx - ix;
     *oy = 2.0 * d * hy - iy;
     *oz = 2.0 * d * hz - iz;
+    return d;
 }
 
 /* The cosine lobe's w_o. u2 < 1, so cos th > 0. */
@@ -165,6 +170,19 @@ TSB_FAST_INLINE double facet_density(double k2, double KT, double lxy, double ls
     *alpha = a;
     *D = d;
     return ps;
+}
+
+/* The same density from the facet normal the sample drew: alpha, sin
+ * alpha = sa and ad = |w_i . h| = |w_i + w_o| / 2, with D = D(alpha):
+ * p_h / (4 ad), alpha / sin(alpha) as alpha / sa. No square root and no
+ * arc tangent (tsb_sample_dir, where the geometry is well-conditioned). */
+TSB_FAST_INLINE double facet_density_h(double KT, double alpha, double sa, double D,
+                                       double ad)
+{
+    double C = 4.0 / (TSB_PI * TSB_PI * TSB_PI) * KT * D;
+    double ps = sa > 0.0 ? C * alpha / (4.0 * ad * sa) : C / (4.0 * ad);
+    ps = !(ps >= DBL_MIN) ? DBL_MIN : ps;
+    return !(ps <= DBL_MAX) ? DBL_MAX : ps;
 }
 
 /* u in [0, 1] (1 is taken as the largest double below 1), else 0. */

@@ -833,13 +833,11 @@ static void deterministic_and_finite(void **state)
                             for (int c = 0; c < 3; ++c)
                                 assert_true(r1[c] >= 0.0 && r1[c] <= DBL_MAX);
                             /* rho > 0 only where pdf > 0, and the pdf is
-                             * tsb_pdf's but for its last bit (the two entry
-                             * points fuse the density's products
-                             * differently: 1 ulp in 8% of these; before
-                             * they normalized w_o alike, 8e-12 near
-                             * w_o = -w_i) */
+                             * tsb_pdf's to 1e-13 (a facet sample's from
+                             * its h: 1.0e-14 the worst of these; the
+                             * others' but for the last bit) */
                             assert_int_equal(tsb_pdf(&m, wi, o1, &pp), TSB_OK);
-                            assert_true(fabs(pp - p1) <= 4.5e-16 * pp);
+                            assert_true(fabs(pp - p1) <= 1e-13 * pp);
                             if (o1.z < 0.0) assert_true(r1[0] == 0.0);
                         }
             }

@@ -37,18 +37,36 @@
 #define TSB_CHECKS 33         /* points of the check on each piece       */
 #define TSB_TABLE_TOL 1e-14   /* the largest bound a table is kept with  */
 
-/* The interpolant of f_m = F at x_m = cos(pi (m + 1/2) / TERMS) / 2 as
- * monomials in x: Chebyshev coefficients a_j of T_j(2 x), then the sum
- * of a_j T_j(2 x) in powers of x, in long double (where it is available)
- * so that the change of basis adds no rounding of its own that counts. */
-static void piece_coefficients(const double f[TERMS], double coef[TERMS])
+/* The Chebyshev points u_m = cos(pi (m + 1/2) / TERMS) in [-1, 1], and
+ * t[j][m] = T_j(u_m) by T_{j+1} = 2 u T_j - T_{j-1}: what every piece's
+ * interpolation takes, made once a fit (cosl is slow). */
+typedef struct cheb_basis {
+    long double u[TERMS], t[TERMS][TERMS];
+} cheb_basis;
+
+static void cheb_basis_of(cheb_basis *b)
+{
+    const long double pi = 3.141592653589793238462643383279502884L;
+    for (int m = 0; m < TERMS; ++m) {
+        b->u[m] = cosl(pi * (m + 0.5L) / TERMS);
+        b->t[0][m] = 1.0L;
+        b->t[1][m] = b->u[m];
+        for (int j = 2; j < TERMS; ++j)
+            b->t[j][m] = 2.0L * b->u[m] * b->t[j - 1][m] - b->t[j - 2][m];
+    }
+}
+
+/* The interpolant of f_m = F at x_m = u_m / 2 as monomials in x:
+ * Chebyshev coefficients a_j of T_j(2 x), then the sum of a_j T_j(2 x) in
+ * powers of x, in long double (where it is available) so that the change
+ * of basis adds no rounding of its own that counts. */
+static void piece_coefficients(const cheb_basis *cb, const double f[TERMS],
+                               double coef[TERMS])
 {
     long double a[TERMS], p[TERMS], t_prev[TERMS], t_cur[TERMS], t_next[TERMS];
-    const long double pi = 3.141592653589793238462643383279502884L;
     for (int j = 0; j < TERMS; ++j) {
         long double sum = 0.0L;
-        for (int m = 0; m < TERMS; ++m)
-            sum += f[m] * cosl(pi * j * (m + 0.5L) / TERMS);
+        for (int m = 0; m < TERMS; ++m) sum += f[m] * cb->t[j][m];
         a[j] = (j == 0 ? 1.0L : 2.0L) * sum / TERMS;
     }
     /* T_0 = 1, T_1 = u, T_{j+1} = 2 u T_j - T_{j-1}, as coefficients of u */
@@ -83,12 +101,13 @@ static double piece_lo(int j, double *width)
 
 int tsb_fresnel_table_fit(double n, double k, tsb_fresnel_table *t)
 {
-    const double pi = 3.14159265358979323846;
     memset(t, 0, sizeof *t);
     t->n = n;
     t->k = k;
     if (!tsb_fast_fresnel_ok(n, k) || (n == 1.0 && k == 0.0)) return 0;
     double fit = 0.0, terms = 0.0, slope = 0.0;
+    cheb_basis cb;
+    cheb_basis_of(&cb);
     for (int j = 0; j < PIECES; ++j) {
         double w, lo = piece_lo(j, &w), f[TERMS];
         double *r = t->piece[j];
@@ -96,8 +115,8 @@ int tsb_fresnel_table_fit(double n, double k, tsb_fresnel_table *t)
         r[0] = lo + 0.5 * w;
         r[1] = 1.0 / w;
         for (int m = 0; m < TERMS; ++m)
-            f[m] = tsb_fresnel(r[0] + w * 0.5 * cos(pi * (m + 0.5) / TERMS), n, k);
-        piece_coefficients(f, r + 2);
+            f[m] = tsb_fresnel(r[0] + w * 0.5 * (double)cb.u[m], n, k);
+        piece_coefficients(&cb, f, r + 2);
     }
     /* the check, through the evaluator itself, on each piece's part of
      * [TSB_FRESNEL_LO, 1], its ends included */

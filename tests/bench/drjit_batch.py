@@ -86,9 +86,27 @@ class Material(ctypes.Structure):
                 ("s", ctypes.c_double * 3), ("effects", ctypes.c_uint)]
 
 
+class Lobes(ctypes.Structure):
+    _fields_ = [("spec", ctypes.c_int), ("diff", ctypes.c_int), ("fresnel", ctypes.c_int),
+                ("ws0", ctypes.c_double), ("wd", ctypes.c_double), ("F0", ctypes.c_double),
+                ("k2", ctypes.c_double), ("inv_k", ctypes.c_double), ("T", ctypes.c_double),
+                ("KT", ctypes.c_double)]
+
+
+FRESNEL_PIECES, FRESNEL_TERMS = 20, 12  # TSB_FRESNEL_PIECES, TSB_FRESNEL_TERMS
+
+
+class FresnelTable(ctypes.Structure):
+    _fields_ = [("n", ctypes.c_double), ("k", ctypes.c_double), ("err", ctypes.c_double),
+                ("piece", ctypes.c_double * (FRESNEL_TERMS + 2) * FRESNEL_PIECES)]
+
+
 class Model(ctypes.Structure):
+    """tsb_model of tsbrdf.h 0.2 (its size is part of the ABI: a model
+    made by the library is written whole)."""
     _fields_ = [("mat", Material), ("path", ctypes.c_int), ("norm", ctypes.c_double),
-                ("fresnel_src", ctypes.c_int * 3)]
+                ("fresnel_src", ctypes.c_int * 3), ("lobes", Lobes),
+                ("fresnel", FresnelTable * 3)]
 
 
 FRESNEL, MASKING, DIFFUSE = 1, 2, 4
@@ -97,6 +115,9 @@ FRESNEL, MASKING, DIFFUSE = 1, 2, 4
 def load_library(path):
     lib = ctypes.CDLL(os.path.abspath(path))
     lib.tsb_version.restype = ctypes.c_char_p
+    if not lib.tsb_version().startswith(b"0.2."):
+        raise SystemExit("%s is libtsbrdf %s; this script's tsb_model is 0.2's"
+                         % (path, lib.tsb_version().decode()))
     lib.tsb_preset_find.restype = ctypes.c_void_p
     lib.tsb_preset_find.argtypes = [ctypes.c_char_p]
     lib.tsb_preset_material.argtypes = [ctypes.c_void_p, ctypes.POINTER(Material)]

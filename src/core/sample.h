@@ -2,7 +2,7 @@
  * tsb_sample_dir() and tsb_pdf() take them one pair at a time (sample.c,
  * whose header comment derives them), tsb_sample_dir_n() several at a
  * time (batch.c, whose loops the compiler vectorizes). single = 1 is the
- * one-pair form (libm's exp and log1p, faster there); 0 the vector form
+ * one-pair form (libm's exp and log, faster there); 0 the vector form
  * (fast.h's inline polynomials, no calls). */
 #ifndef TSB_SAMPLE_H
 #define TSB_SAMPLE_H
@@ -111,6 +111,15 @@ TSB_FAST_INLINE void sincos_turn(double u, double *s, double *c)
     *c = (ch - sh) * (ch + sh);
 }
 
+/* log1p(x) for -1 < x <= 0 as log(1 + x) less the rounding of 1 + x
+ * over 1 + x (as tsb_fast_log1p has it): libm's log is table-driven and
+ * short, its log1p a long chain that one sample at a time waits on. */
+TSB_FAST_INLINE double sample_log1p(double x)
+{
+    double u = 1.0 + x;
+    return log(u) - ((u - 1.0) - x) / u;
+}
+
 /* The facet normal's alpha from u2 (the closed-form inverse of its CDF).
  * The vector form (single = 0) is for k2 > 0 only. */
 TSB_FAST_INLINE double facet_alpha(const lobe_model *lm, double u2, int single)
@@ -120,7 +129,7 @@ TSB_FAST_INLINE double facet_alpha(const lobe_model *lm, double u2, int single)
         double x = -u2 * lm->T;
         /* times 1 / k, not a division by k^2 under the root: one pair at a
          * time waits on this chain */
-        alpha = sqrt(-(single ? log1p(x) : tsb_fast_log1p(x))) * lm->inv_k;
+        alpha = sqrt(-(single ? sample_log1p(x) : tsb_fast_log1p(x))) * lm->inv_k;
     } else {
         alpha = 0.5 * TSB_PI * sqrt(u2);
     }

@@ -10,6 +10,7 @@
 #include <tsbrdf.h>
 #include "core.h"
 #include "fast.h"
+#include "sample.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -221,6 +222,19 @@ static void fast_parts(void **state)
     }
     printf("tsb_fast_log1p vs log1p: worst %.3g\n", worst);
     assert_true(worst <= 6.7e-16);
+    /* the one-pair sampler's log(1 + x) less 1 + x's rounding */
+    worst = 0.0;
+    r.s = 29;
+    for (int j = 0; j < 1000000 + 6; ++j) {
+        double u = tsb_rng_unit(&r);
+        double x = j < 6 ? lends[j] : -u * pow(10.0, -17.0 * tsb_rng_unit(&r));
+        if (j % 3 == 0 && j >= 6) x = -u;
+        double a = log1p(x), b = sample_log1p(x);
+        double e = a == b ? 0.0 : fabs(a - b) / fabs(a);
+        if (e > worst) worst = e;
+    }
+    printf("sample_log1p vs log1p: worst %.3g\n", worst);
+    assert_true(worst <= 4.5e-16);
     const double nk[][2] = { { 0.769, 6.078 }, { 0.156, 3.602 }, { 1.7455, 0.0 },
                              { 1.5, 0.0 }, { 1.0 + 1e-9, 0.0 }, { 1.0, 1e-6 },
                              { 1e6, 1e6 }, { 1e-6, 1e6 }, { 3.0, 0.01 } };

@@ -21,7 +21,10 @@
  *     |w_i + w_o| / 2 for unit vectors. Reflection about h and about -h give
  *     the same w_o, so the density of w_o is p_h of whichever of
  *     +-(w_i + w_o) points up: every w_o (also below the horizon, where
- *     rho = 0) comes from exactly one sampled h.
+ *     rho = 0) comes from exactly one sampled h. tsb_sample_dir() takes a
+ *     facet sample's density from the h it drew, where that is
+ *     well-conditioned (facet_pdf_h), and tsb_pdf() from w_o: the same to
+ *     1e-13 relative.
  *   cosine lobe (on with the diffuse effect and some rho_d > 0; also the
  *     only lobe when rho is 0 everywhere): cos(th) / pi on the upper
  *     hemisphere.
@@ -191,7 +194,8 @@ TSB_FAST_INLINE void sample_cosine(double u2, double u3, double o[3])
  * _body functions) and compiled in two forms (fast.h's TSB_DISPATCH): with
  * FMA, a * b + c fused, and the baseline; one pair at a time waits on the
  * chains of the series and polynomials. Both entry points pick the same
- * form, so that a sample's pdf is tsb_pdf's. The vectors go by address: a
+ * form, so that the two compute alike where they compute the same. The
+ * vectors go by address: a
  * tsb_vec3 copied for the call stalls store forwarding (see model.c). */
 TSB_FAST_INLINE tsb_status pdf_body(const tsb_model *m, const tsb_vec3 *w_i,
                                     const tsb_vec3 *w_o, double scale, double *pdf)

@@ -345,10 +345,12 @@ typedef struct tsb_lobes {
 
 /* Made by tsb_model_init() and only read after: a model whose fields are
  * changed afterwards is not one tsb_model_init() made (make a new one).
- * The evaluators and the one-pair sampler trust its values (a stale Fresnel
- * table they notice and pass by); the batch functions, the bakers and the
- * writers check them. About 7 KB; a copy of a model is a model. Its size
- * is part of the ABI (0.2.0 added lobes and fresnel). */
+ * The evaluators and the one-pair sampler trust its values (a Fresnel
+ * table fitted for another index they notice and leave unused); the
+ * bakers and the writers check them (TSB_ERR_RANGE), and the batch
+ * functions go pair by pair for a model that fails the check. About 7 KB;
+ * a copy of a model is a model. Its size is part of the ABI (0.2.0 added
+ * lobes and fresnel; the soname is libtsbrdf.so.0.2). */
 typedef struct tsb_model {
     tsb_material mat;   /* a copy of the material                           */
     tsb_path path;      /* how G / (cos psi cos th) is computed             */
@@ -360,7 +362,8 @@ typedef struct tsb_model {
 } tsb_model;
 
 /* Checks the material and prepares the model. TSB_ERR_RANGE for an invalid
- * material or path. About 0.1 ms (the Fresnel tables). */
+ * material or path. About 0.1 ms for each distinct index (its Fresnel
+ * table). */
 TSB_API tsb_status tsb_model_init(tsb_model *model, const tsb_material *material,
                           tsb_path path);
 

@@ -436,20 +436,12 @@ TSB_FAST_INLINE double tsb_fast_fresnel_table(const tsb_fresnel_table *t, double
     j = j < TSB_FRESNEL_PIECES - 1 ? j : TSB_FRESNEL_PIECES - 1;
     const double *r = t->piece[j], *p = r + 2;
     double x = (c - r[0]) * r[1], x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
-#if TSB_FRESNEL_TERMS == 10
-    return ((p[0] + x * p[1]) + x2 * (p[2] + x * p[3])) +
-           x4 * ((p[4] + x * p[5]) + x2 * (p[6] + x * p[7])) +
-           x8 * (p[8] + x * p[9]);
-#elif TSB_FRESNEL_TERMS == 12
+#if TSB_FRESNEL_TERMS != 12
+#error "tsb_fast_fresnel_table is written for 12 terms"
+#endif
     return ((p[0] + x * p[1]) + x2 * (p[2] + x * p[3])) +
            x4 * ((p[4] + x * p[5]) + x2 * (p[6] + x * p[7])) +
            x8 * ((p[8] + x * p[9]) + x2 * (p[10] + x * p[11]));
-#elif TSB_FRESNEL_TERMS == 8
-    return ((p[0] + x * p[1]) + x2 * (p[2] + x * p[3])) +
-           x4 * ((p[4] + x * p[5]) + x2 * (p[6] + x * p[7]));
-#else
-#error "tsb_fast_fresnel_table is written for 8, 10 or 12 terms"
-#endif
 }
 
 /* 1 when channel table t holds for (n, k) at c: fitted for this index (a

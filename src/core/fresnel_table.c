@@ -7,11 +7,14 @@
  * whose channels have three indices. Over the fast path's range of c,
  * [TSB_FRESNEL_LO, 1] (|w_i + w_o| > 0.1), F is an analytic function of c
  * wherever t0 = n^2 - k^2 - sin^2 psi' stays away from 0 (k > 0, or n > 1):
- * its singularities lie off the real axis at distance ~ |t0|. So the range
- * is cut into TSB_FRESNEL_PIECES equal pieces and F interpolated on each at
- * the TSB_FRESNEL_TERMS Chebyshev points, written as a polynomial in the
- * piece's own variable x in [-1/2, 1/2] (tsb_fast_fresnel_table evaluates
- * it by Estrin's scheme: a chain of 5 steps).
+ * its singularities lie off the real axis, but some close to c = 0 (Rp's
+ * and Rs's poles at small negative c: equal pieces on [0.05, 1] missed
+ * 1e-14 by far near 0.05). So each binade of c from 2^-5 is cut into
+ * TSB_FRESNEL_SUB equal pieces, pieces as wide as a quarter of their c,
+ * and F interpolated on each at the TSB_FRESNEL_TERMS Chebyshev points,
+ * written as a polynomial in the piece's own variable x in [-1/2, 1/2]
+ * (tsb_fast_fresnel_table evaluates it by Estrin's scheme: a chain of 5
+ * steps; the piece comes from c's bits, x from c exactly).
  *
  * The table carries a bound on its relative difference from the careful
  * path's F (tsb_fresnel at the careful path's c), measured when it is made:
@@ -20,8 +23,8 @@
  *     and roundings, taken twice (between the points an interpolant's error
  *     is as smooth as the function);
  *   - the rounding of the polynomial where its terms exceed its value;
- *   - c's few ulp of difference from the careful path's, and the rounding
- *     of the piece's x (~2e-16 in c), amplified by |F' / F|.
+ *   - c's few ulp of difference from the careful path's, amplified by
+ *     F's condition |c F' / F|.
  * A channel whose bound exceeds TSB_TABLE_TOL (a dielectric with n < 1,
  * whose critical angle is a branch point of F on the range; n near 1, where
  * F is tiny at normal incidence) gets no table: the fast path takes the

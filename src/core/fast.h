@@ -9,7 +9,8 @@
  * it costs some 25 divisions and square roots a pair and 10 calls of
  * hypot. Away from those places the same quantities come from fewer
  * operations (7 divisions and square roots, 4 for unit vectors, plus 3
- * for each distinct (n, k)) at a few ulp each. So the
+ * for each distinct (n, k), or none where one pair at a time takes F from
+ * the model's table: fresnel_table.c) at a few ulp each. So the
  * fast path computes the pair's value
  * together with a bound on its relative difference from the careful path,
  * and a pair whose bound exceeds TSB_FAST_TOL, or that needs the careful

@@ -86,17 +86,24 @@ TSB_FAST_INLINE int tsb_model_indices_ok(const tsb_model *m)
  * at 5e-14, 0.04% and 0.08%, and tsb_eval_n for gold ran 23% faster. */
 #define TSB_FAST_TOL 5e-14
 
-/* p[0] + p[1] x + ... + p[10] x^10 by Estrin's scheme, given x^2, x^4 and
- * x^8: pairs, then x^2, x^4, x^8. One chain of 5 steps where Horner's has
- * 10: one pair at a time (tsb_eval, tsb_sample_dir) waits on its chains.
- * For fdlibm's atan (tsb_fast_alpha) and the sampler's sin and cos
- * (sample.h). */
-TSB_FAST_INLINE double tsb_fast_estrin10(double x, double x2, double x4, double x8,
-                                         const double p[11])
+/* p[0] + p[1] x + ... + p[9] x^9 + top x^10 by Estrin's scheme, given
+ * x^2, x^4 and x^8: pairs, then x^2, x^4, x^8. One chain of 5 steps where
+ * Horner's has 10: one pair at a time (tsb_eval, tsb_sample_dir) waits on
+ * its chains. top is p[10] for degree 10 (tsb_fast_estrin10: fdlibm's atan
+ * in tsb_fast_alpha, the sampler's sin and cos in sample.h) and p[10] +
+ * x p[11] for degree 11 (the Fresnel table's pieces). */
+TSB_FAST_INLINE double tsb_fast_estrin(double x, double x2, double x4, double x8,
+                                       const double *p, double top)
 {
     return ((p[0] + x * p[1]) + x2 * (p[2] + x * p[3])) +
            x4 * ((p[4] + x * p[5]) + x2 * (p[6] + x * p[7])) +
-           x8 * ((p[8] + x * p[9]) + x2 * p[10]);
+           x8 * ((p[8] + x * p[9]) + x2 * top);
+}
+
+TSB_FAST_INLINE double tsb_fast_estrin10(double x, double x2, double x4, double x8,
+                                         const double p[11])
+{
+    return tsb_fast_estrin(x, x2, x4, x8, p, p[10]);
 }
 
 /* alpha = atan2(y, x) for y >= 0, x > 0, within ~1 ulp, with one division
@@ -440,9 +447,7 @@ TSB_FAST_INLINE double tsb_fast_fresnel_table(const tsb_fresnel_table *t, double
 #if TSB_FRESNEL_TERMS != 12
 #error "tsb_fast_fresnel_table is written for 12 terms"
 #endif
-    return ((p[0] + x * p[1]) + x2 * (p[2] + x * p[3])) +
-           x4 * ((p[4] + x * p[5]) + x2 * (p[6] + x * p[7])) +
-           x8 * ((p[8] + x * p[9]) + x2 * (p[10] + x * p[11]));
+    return tsb_fast_estrin(x, x2, x4, x8, p, p[10] + x * p[11]);
 }
 
 /* 1 when channel table t holds for (n, k) at c: fitted for this index (a

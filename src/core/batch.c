@@ -224,7 +224,7 @@ TSB_FAST_INLINE int kernel_body(const kconst *kc, int nb, const kio *io, int soa
 /* The first loop of a block of samples: w_i normalized, its checks, and
  * the lobe weight, into the block's arrays (the weight's clamp, seen by
  * the drawing loop, kept GCC 12 from vectorizing it). */
-TSB_FAST_INLINE void incoming(const lobe_model *lm, int both, int fres,
+TSB_FAST_INLINE void incoming(const tsb_lobes *lm, int both, int fres,
                               const tsb_vec3 *wi, kblock *b, int j)
 {
     double ix = wi[j].x, iy = wi[j].y, iz = wi[j].z;
@@ -249,7 +249,7 @@ TSB_FAST_INLINE void incoming(const lobe_model *lm, int both, int fres,
  * a u outside [0, 1] or w_i at or below the horizon (an error status),
  * |w_i + w_o|^2 <= 0.01 (where the density hangs on the last bits of s) or
  * a D below exp(-708), and where fast.h's path does not hold. */
-TSB_FAST_INLINE void draw(int masking, const lobe_model *lm, const double *u,
+TSB_FAST_INLINE void draw(int masking, const tsb_lobes *lm, const double *u,
                           tsb_vec3 *wo, double *pdf, kblock *b, int j)
 {
     double ix = b->i[0][j], iy = b->i[1][j], iz = b->i[2][j];
@@ -303,13 +303,13 @@ TSB_FAST_INLINE void draw(int masking, const lobe_model *lm, const double *u,
     b->zero[j] = fine & below;
 }
 
-TSB_FAST_INLINE int sampler_body(const kconst *kc, const lobe_model *lm, int nb,
+TSB_FAST_INLINE int sampler_body(const kconst *kc, const tsb_lobes *lm, int nb,
                                  const tsb_vec3 *wi, const double *u,
                                  tsb_vec3 *wo, double *pdf, kblock *b,
                                  double *rho)
 {
     /* copies, so that the loop's stores cannot be taken to change them */
-    const lobe_model l = *lm;
+    const tsb_lobes l = *lm;
     const int masking = kc->masking;
     /* one loop for each way the lobe weights go */
     if (l.spec && l.diff && l.fresnel) {
@@ -346,21 +346,21 @@ TSB_KERNEL_FORM(kernel_soa_base, 1)
 
 #ifdef TSB_DISPATCH
 __attribute__((target("avx512f,fma"))) static int
-sampler_avx512(const kconst *kc, const lobe_model *lm, int nb, const tsb_vec3 *wi,
+sampler_avx512(const kconst *kc, const tsb_lobes *lm, int nb, const tsb_vec3 *wi,
                const double *u, tsb_vec3 *wo, double *pdf, kblock *b, double *rho)
 {
     return sampler_body(kc, lm, nb, wi, u, wo, pdf, b, rho);
 }
 
 __attribute__((target("avx2,fma"))) static int
-sampler_avx2(const kconst *kc, const lobe_model *lm, int nb, const tsb_vec3 *wi,
+sampler_avx2(const kconst *kc, const tsb_lobes *lm, int nb, const tsb_vec3 *wi,
              const double *u, tsb_vec3 *wo, double *pdf, kblock *b, double *rho)
 {
     return sampler_body(kc, lm, nb, wi, u, wo, pdf, b, rho);
 }
 #endif
 
-static int sampler_base(const kconst *kc, const lobe_model *lm, int nb,
+static int sampler_base(const kconst *kc, const tsb_lobes *lm, int nb,
                         const tsb_vec3 *wi, const double *u, tsb_vec3 *wo,
                         double *pdf, kblock *b, double *rho)
 {
@@ -369,7 +369,7 @@ static int sampler_base(const kconst *kc, const lobe_model *lm, int nb,
 
 typedef int (*kernel_fn)(const kconst *, int, const kio *, kblock *);
 
-typedef int (*sampler_fn)(const kconst *, const lobe_model *, int,
+typedef int (*sampler_fn)(const kconst *, const tsb_lobes *, int,
                           const tsb_vec3 *, const double *, tsb_vec3 *,
                           double *, kblock *, double *);
 
@@ -491,7 +491,7 @@ tsb_status tsb_sample_dir_n(const tsb_model *model, size_t n, const tsb_vec3 *w_
     tsb_status first = TSB_OK;
     int vector = model->path == TSB_PATH_VECTOR && tsb_model_check(model) == TSB_OK;
     kconst kc;
-    lobe_model lm;
+    tsb_lobes lm;
     kblock b;
     sampler_fn sampler = samplers[form_pick()];
     if (vector) {

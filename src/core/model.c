@@ -40,7 +40,7 @@ tsb_status tsb_model_init(tsb_model *model, const tsb_material *material,
         if (model->fresnel_src[c] == c && (material->effects & TSB_EFFECT_FRESNEL))
             tsb_fresnel_table_fit(material->n[c], material->k[c], &model->fresnel[c]);
     }
-    lobe_model_of(model, &model->lobes);
+    tsb_lobes_of(model, &model->lobes);
     return TSB_OK;
 }
 

@@ -45,7 +45,7 @@
 
 /* The mixture for one model and w_i: probability of the facet lobe. */
 typedef struct lobes {
-    lobe_model m;  /* the model's part (sample.h)                         */
+    tsb_lobes m;   /* the model's part (tsbrdf.h)                         */
     double p_spec; /* in [0, 1]                                           */
 } lobes;
 

@@ -13,11 +13,9 @@
 #include <math.h>
 
 /* What the lobe weights need of the model (its w_i-independent part):
- * the model's lobes (tsbrdf.h), which tsb_model_init() fills by
- * lobe_model_of once, so that no sample pays for its exp and divisions. */
-typedef tsb_lobes lobe_model;
-
-TSB_FAST_INLINE void lobe_model_of(const tsb_model *m, lobe_model *lm)
+ * the model's lobes (tsb_lobes, tsbrdf.h), which tsb_model_init() fills
+ * once, so that no sample pays for its exp and divisions. */
+TSB_FAST_INLINE void tsb_lobes_of(const tsb_model *m, tsb_lobes *lm)
 {
     double ms = 0.0, md = 0.0, mn = 0.0, mk = 0.0;
     lm->spec = 0;
@@ -57,7 +55,7 @@ TSB_FAST_INLINE void lobe_model_of(const tsb_model *m, lobe_model *lm)
  * with Schlick's F when fres. both and fres are lm's, as arguments so that
  * the batch loop can be written once for each (GCC 12 does not vectorize
  * a select on a condition that is the same for every lane). */
-TSB_FAST_INLINE double lobe_weight_as(const lobe_model *lm, double cos_i, int both,
+TSB_FAST_INLINE double lobe_weight_as(const tsb_lobes *lm, double cos_i, int both,
                                       int fres)
 {
     if (!both) return lm->spec ? 1.0 : 0.0;
@@ -68,7 +66,7 @@ TSB_FAST_INLINE double lobe_weight_as(const lobe_model *lm, double cos_i, int bo
     return !(p >= 0.1) ? 0.1 : (p > 0.9 ? 0.9 : p);
 }
 
-TSB_FAST_INLINE double lobe_weight(const lobe_model *lm, double cos_i)
+TSB_FAST_INLINE double lobe_weight(const tsb_lobes *lm, double cos_i)
 {
     return lobe_weight_as(lm, cos_i, lm->spec && lm->diff, lm->fresnel);
 }
@@ -122,7 +120,7 @@ TSB_FAST_INLINE double sample_log1p(double x)
 
 /* The facet normal's alpha from u2 (the closed-form inverse of its CDF).
  * The vector form (single = 0) is for k2 > 0 only. */
-TSB_FAST_INLINE double facet_alpha(const lobe_model *lm, double u2, int single)
+TSB_FAST_INLINE double facet_alpha(const tsb_lobes *lm, double u2, int single)
 {
     double alpha;
     if (!single || lm->k2 > 0.0) {

@@ -159,10 +159,21 @@ TSB_FAST_INLINE void cosine_dir(double u2, double sp, double cp, double *ox,
     *oz = sqrt(1.0 - u2);
 }
 
+/* The facet lobe's density p_h / (4 |w_o . h|), p_h = 4 / pi^3 K / T D
+ * alpha / sin(alpha) per unit solid angle of h, from D = D(alpha) and
+ * alpha / sin(alpha) / (4 |w_o . h|) given as num / den; floored at
+ * DBL_MIN and capped at DBL_MAX. For both ways to it below. */
+TSB_FAST_INLINE double facet_density_of(double KT, double D, double num, double den)
+{
+    double ps = 4.0 / (TSB_PI * TSB_PI * TSB_PI) * KT * D * num / den;
+    ps = !(ps >= DBL_MIN) ? DBL_MIN : ps;
+    return !(ps <= DBL_MAX) ? DBL_MAX : ps;
+}
+
 /* The facet lobe's density at w_o from s = w_i + w_o (|s| = ls > 0,
- * |s_xy| = lxy, |s_z| = sz): p_h / (4 |w_o . h|) = p_h / (2 |s|), with
- * alpha / sin(alpha) = alpha |s| / |s_xy| (one division), floored at
- * DBL_MIN and capped at DBL_MAX. *alpha and *D (D(alpha)) for rho. */
+ * |s_xy| = lxy, |s_z| = sz): |w_o . h| = |s| / 2, and alpha / sin(alpha)
+ * = alpha |s| / |s_xy| (one division). *alpha and *D (D(alpha)) for
+ * rho. */
 TSB_FAST_INLINE double facet_density(double k2, double KT, double lxy, double ls,
                                      double sz, int single, double *alpha,
                                      double *D)
@@ -170,13 +181,9 @@ TSB_FAST_INLINE double facet_density(double k2, double KT, double lxy, double ls
     double a = tsb_fast_alpha(lxy, sz); /* of the upward h */
     double t2 = k2 * a * a;
     double d = single ? exp(-t2) : (t2 <= 708.0 ? tsb_fast_exp(t2) : 0.0);
-    double C = 4.0 / (TSB_PI * TSB_PI * TSB_PI) * KT * d;
-    double ps = lxy > 0.0 ? C * a / (2.0 * lxy) : C / (2.0 * ls);
-    ps = !(ps >= DBL_MIN) ? DBL_MIN : ps;
-    ps = !(ps <= DBL_MAX) ? DBL_MAX : ps;
     *alpha = a;
     *D = d;
-    return ps;
+    return facet_density_of(KT, d, lxy > 0.0 ? a : 1.0, 2.0 * (lxy > 0.0 ? lxy : ls));
 }
 
 /* The same density from the facet normal the sample drew: alpha, sin
@@ -186,10 +193,7 @@ TSB_FAST_INLINE double facet_density(double k2, double KT, double lxy, double ls
 TSB_FAST_INLINE double facet_density_h(double KT, double alpha, double sa, double D,
                                        double ad)
 {
-    double C = 4.0 / (TSB_PI * TSB_PI * TSB_PI) * KT * D;
-    double ps = sa > 0.0 ? C * alpha / (4.0 * ad * sa) : C / (4.0 * ad);
-    ps = !(ps >= DBL_MIN) ? DBL_MIN : ps;
-    return !(ps <= DBL_MAX) ? DBL_MAX : ps;
+    return facet_density_of(KT, D, sa > 0.0 ? alpha : 1.0, 4.0 * ad * (sa > 0.0 ? sa : 1.0));
 }
 
 /* u in [0, 1] (1 is taken as the largest double below 1), else 0. */

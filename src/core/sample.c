@@ -45,14 +45,14 @@
 
 /* The mixture for one model and w_i: probability of the facet lobe. */
 typedef struct lobes {
-    tsb_lobes m;   /* the model's part (tsbrdf.h)                         */
+    const tsb_lobes *m; /* the model's part (tsbrdf.h)                    */
     double p_spec; /* in [0, 1]                                           */
 } lobes;
 
 TSB_FAST_INLINE void lobes_of(const tsb_model *m, double cos_i, lobes *l)
 {
-    l->m = m->lobes;
-    l->p_spec = lobe_weight(&l->m, cos_i);
+    l->m = &m->lobes;
+    l->p_spec = lobe_weight(l->m, cos_i);
 }
 
 /* What the density computed of the pair, for rho (tsb_sample_dir): set
@@ -87,7 +87,7 @@ TSB_FAST_INLINE double mixture_pdf(const lobes *l, const double i[3],
         }
         if (ls > 0.0) {
             double alpha, D;
-            ps = facet_density(l->m.k2, l->m.KT, lxy, ls, fabs(s[2]), 1, &alpha, &D);
+            ps = facet_density(l->m->k2, l->m->KT, lxy, ls, fabs(s[2]), 1, &alpha, &D);
             if (g && i[2] > 1e-100 && o[2] > 1e-100 && ss > 0.01) {
                 g->ok = 1;
                 g->ss = ss;
@@ -110,12 +110,12 @@ TSB_FAST_INLINE int rho_of_geom(const tsb_model *m, const lobes *l,
                                 const pair_geom *g, double rho[TSB_CHANNELS])
 {
     if (!g->ok) return 0;
-    double t2 = l->m.k2 * g->alpha * g->alpha;
+    double t2 = l->m->k2 * g->alpha * g->alpha;
     int masking = (m->mat.effects & TSB_EFFECT_MASKING) != 0;
     double inv_ss;
     double q = tsb_fast_q(masking, i[2], o[2], g->sz, g->ss, &inv_ss);
     if (!(t2 < 600.0) || !(q < 1e290)) return 0;
-    double err = tsb_fast_err(l->m.k2, g->alpha, t2, g->ls * inv_ss) + g->err;
+    double err = tsb_fast_err(l->m->k2, g->alpha, t2, g->ls * inv_ss) + g->err;
     return tsb_fast_channels(m, 0.5 * g->ls, g->D * q, err, rho);
 }
 
@@ -129,7 +129,7 @@ TSB_FAST_INLINE void sample_facet(const lobes *l, const double i[3], double u2,
                                   double u3, double o[3], facet_draw *f)
 {
     double sa, ca, sp, cp;
-    f->alpha = facet_alpha(&l->m, u2, 1);
+    f->alpha = facet_alpha(l->m, u2, 1);
     sincos_half(f->alpha, &sa, &ca);
     sincos_turn(u3, &sp, &cp);
     f->sa = sa;
@@ -148,9 +148,9 @@ TSB_FAST_INLINE int facet_pdf_h(const lobes *l, const double i[3], const double 
                                 const facet_draw *f, double *pdf, pair_geom *g)
 {
     double ad = fabs(f->d);
-    if (!(ad > 0.05) || !(l->m.k2 * f->alpha <= 30.0 * ad)) return 0;
-    double t2 = l->m.k2 * f->alpha * f->alpha, D = exp(-t2);
-    double ps = facet_density_h(l->m.KT, f->alpha, f->sa, D, ad);
+    if (!(ad > 0.05) || !(l->m->k2 * f->alpha <= 30.0 * ad)) return 0;
+    double t2 = l->m->k2 * f->alpha * f->alpha, D = exp(-t2);
+    double ps = facet_density_h(l->m->KT, f->alpha, f->sa, D, ad);
     double pd = l->p_spec < 1.0 && o[2] > 0.0 ? o[2] / TSB_PI : 0.0;
     *pdf = l->p_spec * ps + (1.0 - l->p_spec) * pd;
     g->ok = i[2] > 1e-100 && o[2] > 1e-100;
@@ -159,7 +159,7 @@ TSB_FAST_INLINE int facet_pdf_h(const lobes *l, const double i[3], const double 
     g->ls = 2.0 * ad;
     g->alpha = f->alpha;
     g->D = D;
-    g->err = 1.6e-15 * l->m.k2 * f->alpha; /* h's angle, 7e-16 off alpha */
+    g->err = 1.6e-15 * l->m->k2 * f->alpha; /* h's angle, 7e-16 off alpha */
     return 1;
 }
 
